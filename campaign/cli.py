@@ -1,0 +1,239 @@
+"""The ``campaign`` command line: each command parses, calls one library function, renders."""
+
+from __future__ import annotations
+
+import json
+import sys
+from contextlib import contextmanager
+from importlib import resources
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from .errors import CampaignError
+
+app = typer.Typer(
+    no_args_is_help=True,
+    add_completion=False,
+    help="Speed-governor test campaigns for hydro units: plan, run, validate, report.",
+)
+console = Console()
+err_console = Console(stderr=True)
+
+
+@contextmanager
+def _user_errors():
+    """Turn the library's errors into one line on stderr and exit code 2."""
+    try:
+        yield
+    except CampaignError as exc:
+        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+    except KeyboardInterrupt:
+        err_console.print("interrupted")
+        raise typer.Exit(130) from None
+
+
+def _progress():
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total}"),
+        TimeElapsedColumn(),
+        console=err_console,
+        disable=not sys.stderr.isatty(),
+        transient=True,
+    )
+
+
+def _parse_tests(tests: str | None) -> list[int] | None:
+    if tests is None:
+        return None
+    try:
+        return [int(x.strip().lstrip("#")) for x in tests.split(",") if x.strip()]
+    except ValueError:
+        raise CampaignError(
+            f"--tests {tests!r}: expected test numbers separated by commas, e.g. 1,4"
+        ) from None
+
+
+def plan_summary(plan_path: Path) -> dict:
+    """Validate a plan and compute what the summary shows (used by ``campaign plan``)."""
+    from .plan import load_plan
+    from .simulator import initial_conditions
+
+    plan = load_plan(plan_path)
+    u = plan.unit
+    tests = []
+    for t in plan.tests:
+        ic, _ = initial_conditions(plan, t)
+        tests.append({
+            "number": t.number,
+            "title": t.title,
+            "mode": t.mode,
+            "feedback": t.feedback or plan.governor.feedback,
+            "disturbance": t.disturbance.kind,
+            "day": t.day,
+            "duration_s": t.duration_s,
+            "power_mw": ic.power_mw,
+            "gross_head_m": ic.gross_head_m,
+            "stroke_pct_planned": ic.stroke_pct_planned,
+            "stroke_pct_computed": ic.stroke_pct,
+            "net_head_m": ic.net_head_m,
+            "flow_m3s": ic.flow_m3s,
+            "pss": t.pss,
+            "anticipated": len(t.anticipated),
+        })
+    return {
+        "plan": str(plan_path),
+        "campaign": plan.campaign.model_dump(mode="json"),
+        "unit": {
+            "rated_mva": u.rated_mva,
+            "rated_turbine_power_mw": u.rated_turbine_power_mw,
+            "rated_net_head_m": u.rated_net_head_m,
+            "rated_flow_m3s": u.rated_flow_m3s,
+            "rated_efficiency_pu": u.rated_efficiency_pu,
+            "gross_head_m": u.gross_head_m,
+            "head_loss_at_rated_flow_m": u.head_loss_at_rated_flow_m,
+            "water_starting_time_s": u.tw_s,
+            "water_starting_time_source": "stated" if u.water_starting_time_s else "Equation 1",
+            "inertia_constant_s": u.inertia_constant_s,
+            "characteristics": "polynomial" if u.characteristics.polynomial else "table",
+        },
+        "tests": tests,
+    }
+
+
+@app.command("plan")
+def plan_cmd(
+    plan: Path = typer.Argument(..., help="The plan's YAML file."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+):
+    """Validate a plan and print its preparation data, tests and computed initial conditions."""
+    with _user_errors():
+        summary = plan_summary(plan)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+        return
+    c, u = summary["campaign"], summary["unit"]
+    console.print(f"[bold]{c['title']}[/] - {c['plant']}, {c['unit']}")
+    console.print(f"{c['days']} day(s) of {c['hours_per_day']:g} h from {c['start_date']}, "
+                  f"engineer {c['engineer']}")
+    prep = Table(title="Preparation data", show_header=False)
+    for key, label in [
+        ("rated_mva", "Generator rated MVA"),
+        ("rated_turbine_power_mw", "Rated turbine power [MW]"),
+        ("rated_net_head_m", "Rated net head [m]"),
+        ("rated_flow_m3s", "Rated flow [m3/s]"),
+        ("rated_efficiency_pu", "Rated efficiency [pu]"),
+        ("gross_head_m", "Gross head [m]"),
+        ("head_loss_at_rated_flow_m", "Head loss at rated flow [m]"),
+        ("water_starting_time_s", "Water starting time [s]"),
+        ("inertia_constant_s", "Inertia constant H [s on MVA]"),
+        ("characteristics", "Characteristics"),
+    ]:
+        value = u[key]
+        text = f"{value:.4g}" if isinstance(value, float) else str(value)
+        if key == "water_starting_time_s":
+            text += f" ({u['water_starting_time_source']})"
+        prep.add_row(escape(label), text)
+    console.print(prep)
+    table = Table(title="Tests and initial conditions (stroke: as planned / from the model)")
+    for col in ("#", "title", "mode", "feedback", "disturbance", "P0 MW", "gross m",
+                "planned %", "model %", "s"):
+        left = col in ("title", "mode", "feedback", "disturbance")
+        table.add_column(col, justify="left" if left else "right", no_wrap=not left,
+                         max_width=24 if col == "title" else None, overflow="ellipsis")
+    for t in summary["tests"]:
+        planned = t["stroke_pct_planned"]
+        table.add_row(
+            str(t["number"]), t["title"], t["mode"].replace("_loop", ""), t["feedback"],
+            t["disturbance"].replace("_", " ") + (" + PSS" if t["pss"] else ""),
+            f"{t['power_mw']:.1f}", f"{t['gross_head_m']:.1f}",
+            "-" if planned is None else f"{planned:.1f}", f"{t['stroke_pct_computed']:.1f}",
+            f"{t['duration_s']:g}",
+        )
+    console.print(table)
+
+
+@app.command("run")
+def run_cmd(
+    plan: Path = typer.Argument(..., help="The plan's YAML file."),
+    source: str = typer.Option("sim", help="Where the traces come from: 'sim' (the simulator)."),
+    out: Path | None = typer.Option(None, help="Run folder to create (must not exist)."),
+    tests: str | None = typer.Option(None, help="Test numbers to run, e.g. 1,4 (all if absent)."),
+    as_json: bool = typer.Option(False, "--json", help="Print the run's summary as JSON."),
+):
+    """Run a plan's tests and write the run folder (manifest, plan, traces)."""
+    from .runner import run_plan
+
+    with _user_errors(), _progress() as bar:
+        task = bar.add_task("Simulating", total=None)
+
+        def tick(done, total, label):
+            bar.update(task, completed=done, total=total, description=label)
+
+        summary = run_plan(plan, out=out, source=source, tests=_parse_tests(tests), progress=tick)
+    _render_run(summary, as_json)
+
+
+def _render_run(summary, as_json: bool) -> None:
+    rows = []
+    for number, r in summary.results.items():
+        s = r.signals
+        rows.append({
+            "number": number,
+            "stroke_pct": r.initial.stroke_pct,
+            "power_mw": r.initial.power_mw,
+            "final_power_change_pu": float(s["TU_pelec"][-1] - s["TU_pelec"][0]),
+            "final_gate_change_pu": float(s["gate"][-1] - s["gate"][0]),
+            "final_freq_dev_pu": float(s["freq_dev"][-1]),
+            "stop_time_s": r.stop_time_s,
+        })
+    if as_json:
+        typer.echo(json.dumps({"folder": str(summary.folder), "tests": rows}, indent=2))
+        return
+    table = Table(title=f"Run {summary.folder}")
+    for col in ("#", "stroke %", "P0 MW", "dP end pu", "dG end pu", "df end pu", "stopped at s"):
+        table.add_column(col, justify="right")
+    for row in rows:
+        table.add_row(
+            str(row["number"]), f"{row['stroke_pct']:.1f}", f"{row['power_mw']:.1f}",
+            f"{row['final_power_change_pu']:+.4f}", f"{row['final_gate_change_pu']:+.4f}",
+            f"{row['final_freq_dev_pu']:+.5f}",
+            "-" if row["stop_time_s"] is None else f"{row['stop_time_s']:.2f}",
+        )
+    console.print(table)
+    console.print(f"Run folder: [bold]{summary.folder}[/]")
+
+
+def example_plan() -> Path:
+    """The bundled example plan (the methodology's example unit)."""
+    return Path(str(resources.files("campaign.examples") / "example.yaml"))
+
+
+@app.command("demo")
+def demo_cmd(
+    out: Path | None = typer.Option(None, help="Run folder to create (must not exist)."),
+):
+    """Run the bundled example plan on the simulator and say where the results are."""
+    from .runner import run_plan
+
+    plan = example_plan()
+    console.print(f"Example plan: {plan}")
+    with _user_errors(), _progress() as bar:
+        task = bar.add_task("Simulating", total=None)
+
+        def tick(done, total, label):
+            bar.update(task, completed=done, total=total, description=label)
+
+        summary = run_plan(plan, out=out, progress=tick)
+    _render_run(summary, as_json=False)
+
+
+def main() -> None:  # pragma: no cover
+    app()

@@ -1,0 +1,1 @@
+"""The unit model's blocks: conduits, turbine, nonlinear pieces, steady state."""

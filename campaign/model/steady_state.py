@@ -1,0 +1,110 @@
+"""Initial steady state of the unit from its operating point (power or stroke, gross head).
+
+In steady state the head loss of Equation 4 and the gate equation 5 give
+
+.. math:: q^2 = \\frac{q_g(G)^2 \\, h_{gross}}{1 + \\varphi \\, q_g(G)^2}, \\quad
+          h = h_{gross} - \\varphi q^2, \\quad p = h \\, P_Q(q)
+
+and the stroke of a given power is found by solving ``p(G) = P0`` (monotone in G).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .turbine import Characteristics
+
+MIN_GATE_FLOW_PU = 1e-3
+"""Smallest gate flow q_g used by the model [pu]; below the no-load stroke q_g is clipped."""
+
+
+@dataclass(frozen=True)
+class OperatingState:
+    """A steady operating state, per unit."""
+
+    stroke_pu: float
+    gate_flow_pu: float
+    flow_pu: float
+    head_pu: float
+    gross_head_pu: float
+    power_pu: float
+
+
+def _gate_flow(characteristics, stroke_pu, turbine_model):
+    if turbine_model == "ieee":
+        return max(float(stroke_pu), MIN_GATE_FLOW_PU)
+    return max(float(characteristics.flow_of_stroke(stroke_pu)), MIN_GATE_FLOW_PU)
+
+
+def state_at_stroke(
+    characteristics: Characteristics,
+    stroke_pu: float,
+    gross_head_pu: float,
+    phi_pu: float,
+    turbine_model: str = "characteristic",
+    no_load_flow_pu: float = 0.0,
+    turbine_gain_at: float = 1.0,
+) -> OperatingState:
+    """Steady state at a given stroke and gross head.
+
+    Parameters
+    ----------
+    characteristics : Characteristics
+        Rated-head curves.
+    stroke_pu : float
+        Servomotor stroke [pu].
+    gross_head_pu : float
+        Gross head [pu of rated net head].
+    phi_pu : float
+        Head-loss coefficient (Equation 3) [pu].
+    turbine_model : {'characteristic', 'ieee', 'linear'}
+        'ieee' uses ``q = G sqrt(h)`` and ``p = At h (q - q_nl)``; the others the
+        characteristics.
+    """
+    qg = _gate_flow(characteristics, stroke_pu, turbine_model)
+    q = qg * np.sqrt(gross_head_pu / (1.0 + phi_pu * qg * qg))
+    h = gross_head_pu - phi_pu * q * q
+    if turbine_model == "ieee":
+        p = turbine_gain_at * h * (q - no_load_flow_pu)
+    else:
+        p = h * float(characteristics.power_of_flow(q))
+    return OperatingState(float(stroke_pu), qg, float(q), float(h), gross_head_pu, float(p))
+
+
+def state_at_power(
+    characteristics: Characteristics,
+    power_pu: float,
+    gross_head_pu: float,
+    phi_pu: float,
+    stroke_range_pu: tuple[float, float] = (0.0, 1.0),
+    **kwargs,
+) -> OperatingState:
+    """Steady state that gives a power at a gross head: solves ``p(G) = power_pu`` for G.
+
+    Raises
+    ------
+    ValueError
+        If the power is outside what the stroke range can give at that head; the message
+        gives the reachable range.
+    """
+    lo, hi = stroke_range_pu
+
+    def residual(g):
+        return state_at_stroke(characteristics, g, gross_head_pu, phi_pu, **kwargs).power_pu - power_pu
+
+    grid = np.linspace(lo, hi, 101)
+    powers = np.array([residual(g) + power_pu for g in grid])
+    if not (powers.min() <= power_pu <= powers.max()):
+        raise ValueError(
+            f"{power_pu:.4g} pu is not reachable at gross head {gross_head_pu:.4g} pu: the "
+            f"strokes {lo:g}-{hi:g} pu give {max(powers.min(), 0):.4g}-{powers.max():.4g} pu"
+        )
+    # the first bracket where the power crosses the target (the curve rises with the stroke)
+    above = np.nonzero(powers >= power_pu)[0][0]
+    if above == 0:
+        return state_at_stroke(characteristics, grid[0], gross_head_pu, phi_pu, **kwargs)
+    g = brentq(residual, grid[above - 1], grid[above], xtol=1e-12)
+    return state_at_stroke(characteristics, g, gross_head_pu, phi_pu, **kwargs)

@@ -1,0 +1,174 @@
+"""Run a plan: simulate every test and write a run folder.
+
+A run folder holds ``manifest.json`` (plan checksum, package versions, time, per-unit bases,
+initial conditions), ``plan.yaml`` (the plan as run) and ``tests/<N>/trace.csv``. It is
+written under a hidden temporary name and renamed when complete, so that a failed run
+leaves nothing behind; an existing folder is never written into.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import importlib.metadata
+import json
+import os
+import platform
+import shutil
+from collections.abc import Callable, Iterable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from . import __version__
+from .errors import RunError
+from .plan import Plan, load_plan, plan_checksum
+from .simulator import SimulationResult, bases, simulate
+
+PACKAGES = ("numpy", "scipy", "pandas", "numba", "pydantic", "PyYAML", "typer")
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a run produced."""
+
+    folder: Path
+    results: dict[int, SimulationResult]
+
+
+def default_run_folder(plan_path: str | Path, runs_root: str | Path = "runs") -> Path:
+    """``runs/<plan name>-<YYYYmmdd-HHMMSS>``, with a suffix if that exists already."""
+    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    base = Path(runs_root) / f"{Path(plan_path).stem}-{stamp}"
+    folder, n = base, 1
+    while folder.exists():
+        n += 1
+        folder = base.with_name(f"{base.name}-{n}")
+    return folder
+
+
+def _versions() -> dict[str, str]:
+    out = {"campaign": __version__, "python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def write_trace(result: SimulationResult, path: Path) -> None:
+    """Write a simulated test as CSV: ``time_s`` and each signal with its unit suffix."""
+    result.to_pandas().to_csv(path, index=False, float_format="%.7g")
+
+
+def simulate_plan(
+    plan: Plan,
+    tests: Iterable[int] | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> dict[int, SimulationResult]:
+    """Simulate the plan's tests (all, or the numbers given), in the plan's order."""
+    chosen = [t for t in plan.tests if tests is None or t.number in set(tests)]
+    results = {}
+    for i, test in enumerate(chosen):
+        if progress is not None:
+            progress(i, len(chosen), f"Test #{test.number}: {test.title}")
+        results[test.number] = simulate(plan, test)
+    if progress is not None:
+        progress(len(chosen), len(chosen), "done")
+    return results
+
+
+def run_plan(
+    plan_path: str | Path,
+    out: str | Path | None = None,
+    source: str = "sim",
+    tests: Iterable[int] | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> RunSummary:
+    """Run a plan and write its run folder.
+
+    Parameters
+    ----------
+    plan_path : path
+        The plan file.
+    out : path, optional
+        The run folder to create; ``runs/<plan>-<time>`` if absent. It must not exist.
+    source : {'sim'}
+        Where the traces come from: the simulator.
+    tests : iterable of int, optional
+        Test numbers to run; all if absent.
+    progress : callable(done, total, label), optional
+        Called before each test and at the end.
+
+    Raises
+    ------
+    PlanError, SimulationError, RunError
+    """
+    plan_path = Path(plan_path)
+    plan = load_plan(plan_path)
+    if source != "sim":
+        raise RunError(f"--source {source}: unknown source; expected 'sim'")
+    if tests is not None:
+        known = {t.number for t in plan.tests}
+        missing = sorted(set(tests) - known)
+        if missing:
+            raise RunError(
+                f"{plan_path}: no test #{', #'.join(map(str, missing))} in the plan "
+                f"(tests: {', '.join(f'#{n}' for n in sorted(known))})"
+            )
+    folder = Path(out) if out is not None else default_run_folder(plan_path)
+    if folder.exists():
+        raise RunError(f"{folder}: the run folder exists already; runs are never overwritten, "
+                       "choose another --out")
+
+    results = simulate_plan(plan, tests, progress)
+
+    try:
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
+        if tmp.exists():
+            shutil.rmtree(tmp)
+        tmp.mkdir()
+    except OSError as exc:
+        raise RunError(f"{folder}: cannot create the run folder ({exc.strerror})") from None
+    try:
+        shutil.copyfile(plan_path, tmp / "plan.yaml")
+        entries = []
+        for number, result in results.items():
+            tdir = tmp / "tests" / str(number)
+            tdir.mkdir(parents=True)
+            write_trace(result, tdir / "trace.csv")
+            test = plan.test(number)
+            entries.append({
+                "number": number,
+                "title": test.title,
+                "mode": test.mode,
+                "disturbance": test.disturbance.kind,
+                "start_s": test.start_s,
+                "duration_s": test.duration_s,
+                "trace": f"tests/{number}/trace.csv",
+                "initial_conditions": asdict(result.initial),
+                "stop_time_s": result.stop_time_s,
+                "freq_dev_range_pu": list(result.freq_dev_range_pu),
+            })
+        manifest = {
+            "campaign": plan.campaign.title,
+            "plant": plan.campaign.plant,
+            "unit": plan.campaign.unit,
+            "source": source,
+            "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "plan": {"file": str(plan_path), "sha256": plan_checksum(plan_path),
+                     "copy": "plan.yaml"},
+            "inputs": [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}],
+            "versions": _versions(),
+            "per_unit_bases": bases(plan),
+            "simulation": plan.simulation.model_dump(),
+            "tests": entries,
+        }
+        (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, default=str) + "\n")
+        if folder.exists():
+            raise RunError(f"{folder}: appeared while the run was written; not overwritten")
+        tmp.rename(folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return RunSummary(folder, results)

@@ -1,0 +1,426 @@
+"""Simulate one test of a plan: the plan's data in per unit, the disturbance, the loop.
+
+The one entry point is :func:`simulate`; it returns a :class:`SimulationResult` with
+``time_s`` and the bench's signals by name.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from ..errors import SimulationError
+from ..model.blocks import lag_gain
+from ..model.hydraulics import G_M_S2, head_loss_coefficient_pu, tank_filling_time_s
+from ..model.steady_state import OperatingState, state_at_power, state_at_stroke
+from ..model.turbine import Characteristics, characteristics_from_plan
+from ..plan.schema import Plan, Test
+from . import disturbances as dist
+from .kernel import BAND_WIDTH, N_OUT, N_PARAMS, OUT, P, run_kernel
+
+
+@dataclass(frozen=True)
+class InitialConditions:
+    """Initial conditions of a test: as planned and as computed by the model."""
+
+    power_mw: float
+    power_pu: float
+    stroke_pu: float
+    stroke_pct_planned: float | None
+    gross_head_m: float
+    net_head_m: float
+    flow_m3s: float
+    head_pu: float
+    flow_pu: float
+
+    @property
+    def stroke_pct(self) -> float:
+        return 100.0 * self.stroke_pu
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """One simulated test.
+
+    Attributes
+    ----------
+    time_s : ndarray
+        Time from the start of the record [s]; the disturbance is at ``start_s``.
+    signals : dict of ndarray
+        The bench's signals by name (``freq_dev``, ``pid_out``, ``gate``, ``TU_pelec``,
+        ``TU_pmec``, ``Sim_pmec``, ``Sim_pelec``, ``head``, ``flow``, ``pss_dv``, ``pmec``),
+        all per unit (bases in :data:`campaign.simulator.BASES`).
+    start_s : float
+        Time of the disturbance [s].
+    initial : InitialConditions
+    stop_time_s : float or None
+        When the closed-loop disturbance was stopped at a frequency limit [s].
+    freq_dev_range_pu : (float, float)
+        Lowest and highest simulated island frequency deviation [pu].
+    """
+
+    test_number: int
+    time_s: np.ndarray
+    signals: dict[str, np.ndarray]
+    start_s: float
+    initial: InitialConditions
+    stop_time_s: float | None = None
+    freq_dev_range_pu: tuple[float, float] = (0.0, 0.0)
+    step_s: float = 0.001
+    notes: list[str] = field(default_factory=list)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.signals[name]
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The trace as a table: ``time_s`` and each signal with its unit (``gate_pu``...)."""
+        data = {"time_s": self.time_s}
+        data.update({f"{k}_pu": v for k, v in self.signals.items()})
+        return pd.DataFrame(data)
+
+
+# ----------------------------------------------------------------- parameters
+
+
+def _effective_governor(plan: Plan, test: Test):
+    gov = plan.governor
+    if test.governor is not None:
+        changes = {k: v for k, v in test.governor.model_dump().items() if v is not None}
+        gov = gov.model_copy(update=changes)
+    feedback = test.feedback or gov.feedback
+    return gov, feedback
+
+
+def _valve_arrays(servo):
+    vc = servo.valve_characteristic
+    if vc is None:
+        return np.array([0.0, 1.0]), np.zeros((2, 1)), 0.0
+    o = np.asarray(vc.opening_pu, dtype=float)
+    s = np.asarray(vc.speed_pu_per_s, dtype=float)
+    breaks = np.concatenate([[o[0] - 1e3], o, [o[-1] + 1e3]])
+    slopes = np.diff(s) / np.diff(o)
+    c = np.zeros((2, o.size + 1))
+    c[:, 0] = [0.0, s[0]]
+    c[0, 1:-1] = slopes
+    c[1, 1:-1] = s[:-1]
+    c[:, -1] = [0.0, s[-1]]
+    return breaks, c, 1.0
+
+
+def _pss_bands(plan: Plan, dt: float):
+    bands = np.zeros(3 * BAND_WIDTH)
+    if plan.pss is None:
+        return bands, 0
+    for b, band in enumerate(plan.pss.bands):
+        base = b * BAND_WIDTH
+        bands[base + 0] = lag_gain(dt, band.washout_s)
+        bands[base + 1] = band.gain_pu
+        for j, ll in enumerate(list(band.lead_lags) + [None] * (2 - len(band.lead_lags))):
+            if ll is None:
+                bands[base + 2 + 2 * j] = 1.0  # pass-through
+                bands[base + 3 + 2 * j] = 1.0
+            else:
+                bands[base + 2 + 2 * j] = ll.lead_s / ll.lag_s
+                bands[base + 3 + 2 * j] = lag_gain(dt, ll.lag_s)
+    return bands, len(plan.pss.bands)
+
+
+def initial_conditions(
+    plan: Plan, test: Test, characteristics: Characteristics | None = None,
+    turbine_model: str | None = None,
+) -> tuple[InitialConditions, OperatingState]:
+    """The test's steady state before the disturbance.
+
+    From the power P0 and the gross head when P0 is given (the stroke follows; the plan's
+    stated stroke is kept beside it), from the stroke otherwise.
+
+    Raises
+    ------
+    SimulationError
+        If the operating point cannot be reached (names the test and the reachable range).
+    """
+    u = plan.unit
+    ch = characteristics or characteristics_from_plan(u)
+    model = turbine_model or plan.simulation.turbine_model
+    op = test.operating_point
+    gross_m = op.gross_head_m or u.gross_head_m
+    hg = gross_m / u.rated_net_head_m
+    phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
+    kwargs = {}
+    if model == "ieee":
+        qnl = ch.no_load_flow_pu()
+        kwargs = dict(
+            turbine_model="ieee",
+            no_load_flow_pu=qnl,
+            turbine_gain_at=float(ch.power_at_rated_head_pu(1.0)) / (1.0 - qnl),
+        )
+    srange = (plan.servo.position_min_pu, plan.servo.position_max_pu)
+    where = f"tests[#{test.number}].operating_point"
+    if op.power_mw is not None:
+        p_pu = op.power_mw / u.rated_turbine_power_mw
+        try:
+            st = state_at_power(ch, p_pu, hg, phi, stroke_range_pu=srange, **kwargs)
+        except ValueError as exc:
+            raise SimulationError(
+                f"{where}.power_mw: {op.power_mw:g} MW at {gross_m:g} m gross head cannot be "
+                f"reached: {exc} (1 pu = {u.rated_turbine_power_mw:g} MW)"
+            ) from None
+    else:
+        g = op.stroke_pct / 100.0
+        if not srange[0] <= g <= srange[1]:
+            raise SimulationError(
+                f"{where}.stroke_pct: {op.stroke_pct:g} % is outside the servomotor's "
+                f"positions {100 * srange[0]:g}-{100 * srange[1]:g} %"
+            )
+        st = state_at_stroke(ch, g, hg, phi, **kwargs)
+        if st.power_pu <= 0:
+            raise SimulationError(
+                f"{where}.stroke_pct: {op.stroke_pct:g} % gives no power at {gross_m:g} m "
+                f"gross head (below the no-load stroke)"
+            )
+    ic = InitialConditions(
+        power_mw=st.power_pu * u.rated_turbine_power_mw,
+        power_pu=st.power_pu,
+        stroke_pu=st.stroke_pu,
+        stroke_pct_planned=op.stroke_pct,
+        gross_head_m=gross_m,
+        net_head_m=st.head_pu * u.rated_net_head_m,
+        flow_m3s=st.flow_pu * u.rated_flow_m3s,
+        head_pu=st.head_pu,
+        flow_pu=st.flow_pu,
+    )
+    return ic, st
+
+
+@dataclass(frozen=True)
+class _Setup:
+    p: np.ndarray
+    bands: np.ndarray
+    curves: tuple
+    initial: InitialConditions
+    state: OperatingState
+
+
+def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Setup:
+    """Pack a plan's test into the kernel's parameter arrays (all per unit)."""
+    u, gov_plan, sv, isl, ext = plan.unit, plan.governor, plan.servo, plan.island, plan.extensions
+    gov, feedback = _effective_governor(plan, test)
+    del gov_plan
+    dt = plan.simulation.step_s
+    model = turbine_model or plan.simulation.turbine_model
+    ch = characteristics_from_plan(u)
+    ic, st = initial_conditions(plan, test, ch, model)
+
+    p = np.zeros(N_PARAMS)
+    p[P.DT] = dt
+    kind = test.disturbance.kind
+    gate_control = kind == "gate_ramp" or (kind == "file" and test.disturbance.target == "gate")
+    p[P.MODE] = 2 if test.mode == "closed_loop" else (1 if gate_control else 0)
+    p[P.EMULATION] = 1.0 if isl.emulation == "island" else 0.0
+    p[P.TURBINE] = {"characteristic": 0, "ieee": 1, "linear": 2}[model]
+
+    p[P.KP] = gov.kp
+    p[P.KI] = gov.ki_per_s
+    p[P.KD_OVER_TD] = gov.kd_s / gov.derivative_filter_s
+    p[P.A_TD] = lag_gain(dt, gov.derivative_filter_s)
+    p[P.R] = gov.permanent_droop_pu
+    p[P.FB] = {"gate": 0, "pid_output": 1, "power": 2}[feedback]
+    p[P.A_PT] = lag_gain(dt, gov.power_transducer_s)
+    p[P.A_TF] = lag_gain(dt, gov.frequency_transducer_s)
+    p[P.DB] = gov.dead_band_pu
+    p[P.UMIN] = gov.output_min_pu
+    p[P.UMAX] = gov.output_max_pu
+    p[P.REF0] = st.power_pu if feedback == "power" else st.stroke_pu
+
+    p[P.KV] = sv.valve_gain_per_s
+    p[P.A_TV] = lag_gain(dt, sv.valve_time_constant_s)
+    v_breaks, v_coefs, p[P.VALVE_TABLE] = _valve_arrays(sv)
+    p[P.OPEN_RATE] = sv.opening_rate_pu_per_s
+    p[P.CLOSE_RATE] = sv.closing_rate_pu_per_s
+    p[P.GMIN] = sv.position_min_pu
+    p[P.GMAX] = sv.position_max_pu
+
+    p[P.DEAD_STEPS] = ext.servo_dead_time_s / dt
+    p[P.BACKLASH] = ext.backlash_pu
+    p[P.A_PL] = lag_gain(dt, ext.power_transducer_lag_s)
+    p[P.A_FL] = lag_gain(dt, ext.frequency_transducer_lag_s)
+    if ext.tailwater_rise is not None:
+        p[P.TAIL_K] = ext.tailwater_rise.rise_m_per_m3s * u.rated_flow_m3s / u.rated_net_head_m
+        p[P.A_TAIL] = lag_gain(dt, ext.tailwater_rise.lag_s)
+
+    tw = u.tw_s
+    phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
+    if ext.surge_tank is not None:
+        stk = ext.surge_tank
+        tw_tun = u.rated_flow_m3s * stk.tunnel_length_m / (
+            G_M_S2 * u.rated_net_head_m * stk.tunnel_area_m2
+        )
+        phi_tun = stk.tunnel_head_loss_m / u.rated_net_head_m
+        if tw_tun >= tw:
+            raise SimulationError(
+                f"extensions.surge_tank: the tunnel's water starting time ({tw_tun:.3g} s) must "
+                f"be less than the unit's water_starting_time_s ({tw:.3g} s), which includes it"
+            )
+        if phi_tun > phi:
+            raise SimulationError(
+                "extensions.surge_tank.tunnel_head_loss_m: more than the unit's "
+                f"head_loss_at_rated_flow_m ({u.head_loss_at_rated_flow_m:g} m)"
+            )
+        p[P.SURGE] = 1.0
+        p[P.TW_TUN] = tw_tun
+        p[P.PHI_TUN] = phi_tun
+        p[P.CS] = tank_filling_time_s(stk.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s)
+        tw -= tw_tun
+        phi -= phi_tun
+    p[P.TW] = tw
+    p[P.PHI] = phi
+    p[P.HG] = st.gross_head_pu
+    p[P.A12] = u.a12
+    p[P.AB22] = u.ab22
+    if model == "ieee":
+        qnl = ch.no_load_flow_pu()
+        p[P.QNL] = qnl
+        p[P.AT] = float(ch.power_at_rated_head_pu(1.0)) / (1.0 - qnl)
+    p[P.G0] = st.stroke_pu
+    p[P.Q0] = st.flow_pu
+    p[P.H0] = st.head_pu
+    p[P.P0] = st.power_pu
+    ewc = ext.elastic_water_column
+    if ewc is not None:
+        n = ewc.segments
+        p[P.ELASTIC] = 1.0
+        p[P.NSEG] = n
+        p[P.L_SEG] = tw / n
+        p[P.C_SEG] = ewc.wave_travel_time_s**2 / (tw * n)
+        p[P.PHI_SEG] = phi / n
+
+    h_turb = u.inertia_constant_s * u.rated_mva / u.rated_turbine_power_mw
+    p[P.H2] = 2.0 * h_turb
+    x_total = u.xq_pu + plan.grid.reactance_pu
+    p[P.KS] = (1.0 / x_total) * u.rated_mva / u.rated_turbine_power_mw
+    p[P.DG] = plan.grid.damping_pu
+    p[P.W0] = 2.0 * math.pi * u.rated_frequency_hz
+    p[P.A_PE] = lag_gain(dt, plan.bench.pelec_filter_s)
+    p[P.T_PM] = plan.bench.pmec_estimator_s
+    p[P.A_PM] = lag_gain(dt, plan.bench.pmec_estimator_s)
+
+    p[P.DL] = isl.load_damping_pu
+    p[P.DPM] = isl.dpm_dw_pu
+    p[P.FMIN] = isl.freq_dev_min_pu
+    p[P.FMAX] = isl.freq_dev_max_pu
+
+    bands, nb = _pss_bands(plan, dt)
+    if test.pss:
+        ps = plan.pss
+        p[P.PSS] = 1.0
+        p[P.NBANDS] = nb
+        p[P.PSS_LIMIT] = ps.output_limit_pu
+        p[P.KA] = ps.exciter_gain_pu
+        p[P.A_EXC] = lag_gain(dt, ps.voltage_transducer_s / (1.0 + ps.exciter_gain_pu))
+        p[P.NP] = ps.load_voltage_coefficient_np
+
+    if model == "ieee":
+        qb, qc = np.array([0.0, 1.0]), np.array([[1.0], [0.0]])
+    else:
+        qb, qc = ch.flow_of_stroke.breaks, ch.flow_of_stroke.coefs
+    curves = (
+        np.ascontiguousarray(qb, dtype=float),
+        np.ascontiguousarray(qc, dtype=float),
+        np.ascontiguousarray(ch.power_of_flow.breaks, dtype=float),
+        np.ascontiguousarray(ch.power_of_flow.coefs, dtype=float),
+        np.ascontiguousarray(v_breaks, dtype=float),
+        np.ascontiguousarray(v_coefs, dtype=float),
+    )
+    return _Setup(p, bands, curves, ic, st)
+
+
+# ----------------------------------------------------------------- inputs
+
+
+def _disturbance(plan: Plan, test: Test, signal, p: np.ndarray):
+    """Fill the disturbance's entries of ``p``; return its parameters and samples."""
+    d = test.disturbance
+    p[P.START] = test.start_s
+    p[P.DF0] = test.panel.delta_f0_pu
+    p[P.DP0] = test.panel.delta_p0_mw / plan.unit.rated_turbine_power_mw
+    if signal is None and d.kind == "file":
+        raise SimulationError(
+            f"tests[#{test.number}].disturbance: a 'file' signal needs its samples "
+            f"(read {d.path!r} first)"
+        )
+    if signal is not None:
+        try:
+            dpar, samples = dist.uniform_samples(*signal)
+        except ValueError as exc:
+            raise SimulationError(f"test #{test.number}: injected signal: {exc}") from None
+        p[P.DKIND] = dist.KIND_CODES["samples"]
+        return dpar, samples
+    kind, dpar = dist.disturbance_parameters(d)
+    p[P.DKIND] = kind
+    return dpar, np.zeros(1)
+
+
+def simulate(
+    plan: Plan,
+    test: Test | int,
+    *,
+    signal: tuple[np.ndarray, np.ndarray] | None = None,
+    turbine_model: str | None = None,
+    duration_s: float | None = None,
+) -> SimulationResult:
+    """Simulate one test of a plan.
+
+    Parameters
+    ----------
+    plan : Plan
+        The campaign's plan (unit, governor, servo, island, PSS, extensions, simulation).
+    test : Test or int
+        The test, or its number.
+    signal : (time_s, values), optional
+        A disturbance signal to inject instead of the nominal one (a recorded signal, or the
+        samples of a ``file`` disturbance): time from the disturbance [s] and values [pu],
+        driving what the test's disturbance drives.
+    turbine_model : {'characteristic', 'ieee', 'linear'}, optional
+        Override of ``plan.simulation.turbine_model`` (the classical models).
+    duration_s : float, optional
+        Record length [s]; the test's if absent.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    if isinstance(test, int):
+        test = plan.test(test)
+    sim = plan.simulation
+    dt = sim.step_s
+    n_sub = int(round(1.0 / (sim.sample_rate_hz * dt)))
+    duration = duration_s or test.duration_s
+    n_out = int(math.floor(duration * sim.sample_rate_hz + 1e-9)) + 1
+    n_steps = (n_out - 1) * n_sub
+    setup = build_setup(plan, test, turbine_model)
+    p = setup.p.copy()
+    dpar, samples = _disturbance(plan, test, signal, p)
+    out = np.empty((n_out, N_OUT))
+    info = np.zeros(3)
+    run_kernel(p, setup.bands, *setup.curves, dpar, samples, n_steps, n_sub, out, info)
+    if not np.all(np.isfinite(out)):
+        bad = int(np.argmax(~np.all(np.isfinite(out), axis=1)))
+        raise SimulationError(
+            f"test #{test.number}: the simulation diverged at t = {bad / sim.sample_rate_hz:.2f} s "
+            f"(unstable settings, or simulation.step_s = {dt:g} s too large)"
+        )
+    signals = {name: out[:, i].copy() for i, name in enumerate(OUT)}
+    stop = None if math.isnan(info[0]) else float(info[0])
+    return SimulationResult(
+        test_number=test.number,
+        time_s=np.arange(n_out) / sim.sample_rate_hz,
+        signals=signals,
+        start_s=test.start_s,
+        initial=setup.initial,
+        stop_time_s=stop,
+        freq_dev_range_pu=(float(info[1]), float(info[2])),
+        step_s=dt,
+    )

@@ -1,0 +1,1 @@
+"""Bundled example plans and bench recordings (installed as ``campaign.examples``)."""
