@@ -452,9 +452,10 @@ class ElasticWaterColumn(_Model):
 class SurgeTank(_Model):
     """Surge tank between a headrace tunnel and the penstock.
 
-    The tunnel's water starting time and head loss are parts of the unit's totals: the
-    penstock keeps ``water_starting_time_s - Tw_tunnel`` and the rest of the head loss, so
-    the steady state is that of the plan without a tank.
+    With a surge chamber, the unit's ``water_starting_time_s`` is the penstock's (from the
+    chamber to the turbine) and the chamber's level is the penstock's available head h_in.
+    The tunnel's head loss is a part of the unit's ``head_loss_at_rated_flow_m`` (the measured
+    gross-to-net loss), so the steady state is that of the plan without a tank.
     """
 
     tunnel_length_m: PositiveFloat = Field(description="Headrace tunnel length [m].")

@@ -259,11 +259,6 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
             G_M_S2 * u.rated_net_head_m * stk.tunnel_area_m2
         )
         phi_tun = stk.tunnel_head_loss_m / u.rated_net_head_m
-        if tw_tun >= tw:
-            raise SimulationError(
-                f"extensions.surge_tank: the tunnel's water starting time ({tw_tun:.3g} s) must "
-                f"be less than the unit's water_starting_time_s ({tw:.3g} s), which includes it"
-            )
         if phi_tun > phi:
             raise SimulationError(
                 "extensions.surge_tank.tunnel_head_loss_m: more than the unit's "
@@ -273,7 +268,6 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
         p[P.TW_TUN] = tw_tun
         p[P.PHI_TUN] = phi_tun
         p[P.CS] = tank_filling_time_s(stk.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s)
-        tw -= tw_tun
         phi -= phi_tun
     p[P.TW] = tw
     p[P.PHI] = phi
