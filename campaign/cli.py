@@ -212,8 +212,15 @@ def _render_run(summary, as_json: bool) -> None:
 
 
 def example_plan() -> Path:
-    """The bundled example plan (the methodology's example unit)."""
-    return Path(str(resources.files("campaign.examples") / "example.yaml"))
+    """The bundled example plan (the methodology's example unit).
+
+    Installed, it is package data (``campaign.examples``); imported from a source checkout,
+    it is the repository's ``plans/example.yaml``.
+    """
+    try:
+        return Path(str(resources.files("campaign.examples") / "example.yaml"))
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parent.parent / "plans" / "example.yaml"
 
 
 @app.command("demo")
