@@ -60,18 +60,58 @@ def write_trace(result: SimulationResult, path: Path) -> None:
     result.to_pandas().to_csv(path, index=False, float_format="%.7g")
 
 
+def read_signal_file(plan_dir: Path, test) -> tuple:
+    """Read a ``file`` disturbance: (time from the disturbance [s], values [pu]).
+
+    Raises
+    ------
+    RunError
+        If the file or one of its columns is missing or not numeric.
+    """
+    import numpy as np
+    import pandas as pd
+
+    d = test.disturbance
+    path = plan_dir / d.path
+    where = f"tests[#{test.number}].disturbance.path: {path}"
+    try:
+        table = pd.read_csv(path, sep=None, engine="python")
+    except FileNotFoundError:
+        raise RunError(f"{where}: no such file") from None
+    except (OSError, ValueError, pd.errors.ParserError) as exc:
+        raise RunError(f"{where}: cannot read it as CSV ({exc})") from None
+    for column in (d.time_column, d.value_column):
+        if column not in table.columns:
+            raise RunError(f"{where}: no column {column!r} (columns: {', '.join(map(str, table.columns))})")
+    try:
+        t = table[d.time_column].to_numpy(dtype=float)
+        v = table[d.value_column].to_numpy(dtype=float)
+    except ValueError:
+        raise RunError(f"{where}: the columns {d.time_column!r} and {d.value_column!r} must be numbers") from None
+    if t.size < 2 or np.any(~np.isfinite(t)) or np.any(~np.isfinite(v)) or np.any(np.diff(t) <= 0):
+        raise RunError(f"{where}: needs at least 2 finite samples at increasing times")
+    return t, v
+
+
 def simulate_plan(
     plan: Plan,
     tests: Iterable[int] | None = None,
     progress: Callable[[int, int, str], None] | None = None,
+    plan_dir: str | Path = ".",
 ) -> dict[int, SimulationResult]:
-    """Simulate the plan's tests (all, or the numbers given), in the plan's order."""
+    """Simulate the plan's tests (all, or the numbers given), in the plan's order.
+
+    ``file`` disturbances are read relative to ``plan_dir``.
+    """
     chosen = [t for t in plan.tests if tests is None or t.number in set(tests)]
     results = {}
     for i, test in enumerate(chosen):
         if progress is not None:
             progress(i, len(chosen), f"Test #{test.number}: {test.title}")
-        results[test.number] = simulate(plan, test)
+        signal = None
+        if test.disturbance.kind == "file":
+            signal = read_signal_file(Path(plan_dir), test)
+        results[test.number] = simulate(plan, test, signal=signal)
     if progress is not None:
         progress(len(chosen), len(chosen), "done")
     return results
@@ -120,7 +160,7 @@ def run_plan(
         raise RunError(f"{folder}: the run folder exists already; runs are never overwritten, "
                        "choose another --out")
 
-    results = simulate_plan(plan, tests, progress)
+    results = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
 
     try:
         folder.parent.mkdir(parents=True, exist_ok=True)
@@ -158,7 +198,12 @@ def run_plan(
             "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
             "plan": {"file": str(plan_path), "sha256": plan_checksum(plan_path),
                      "copy": "plan.yaml"},
-            "inputs": [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}],
+            "inputs": [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}] + [
+                {"file": str(plan_path.parent / t.disturbance.path),
+                 "sha256": plan_checksum(plan_path.parent / t.disturbance.path)}
+                for t in plan.tests
+                if t.number in results and t.disturbance.kind == "file"
+            ],
             "versions": _versions(),
             "per_unit_bases": bases(plan),
             "simulation": plan.simulation.model_dump(),
