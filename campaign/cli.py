@@ -181,33 +181,51 @@ def run_cmd(
     _render_run(summary, as_json)
 
 
+def _fmt(x, digits=4):
+    if x is None:
+        return "-"
+    if isinstance(x, float):
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def _expected(e: dict) -> str:
+    if e.get("expected") is not None:
+        return f"{_fmt(e['expected'])} +/- {_fmt(e['tolerance'])}"
+    lo, hi = e.get("min"), e.get("max")
+    if lo is not None and hi is not None:
+        return f"{_fmt(lo)} .. {_fmt(hi)}"
+    if lo is not None:
+        return f">= {_fmt(lo)}"
+    if hi is not None:
+        return f"<= {_fmt(hi)}"
+    return "-"
+
+
+VERDICT_STYLE = {"pass": "green", "fail": "bold red", "not computed": "yellow",
+                 "not judged": "dim"}
+
+
 def _render_run(summary, as_json: bool) -> None:
-    rows = []
-    for number, r in summary.results.items():
-        s = r.signals
-        rows.append({
-            "number": number,
-            "stroke_pct": r.initial.stroke_pct,
-            "power_mw": r.initial.power_mw,
-            "final_power_change_pu": float(s["TU_pelec"][-1] - s["TU_pelec"][0]),
-            "final_gate_change_pu": float(s["gate"][-1] - s["gate"][0]),
-            "final_freq_dev_pu": float(s["freq_dev"][-1]),
-            "stop_time_s": r.stop_time_s,
-        })
+    results = {n: a.to_dict() for n, a in summary.analyses.items()}
     if as_json:
-        typer.echo(json.dumps({"folder": str(summary.folder), "tests": rows}, indent=2))
+        typer.echo(json.dumps({"folder": str(summary.folder), "tests": results}, indent=1))
         return
-    table = Table(title=f"Run {summary.folder}")
-    for col in ("#", "stroke %", "P0 MW", "dP end pu", "dG end pu", "df end pu", "stopped at s"):
-        table.add_column(col, justify="right")
-    for row in rows:
-        table.add_row(
-            str(row["number"]), f"{row['stroke_pct']:.1f}", f"{row['power_mw']:.1f}",
-            f"{row['final_power_change_pu']:+.4f}", f"{row['final_gate_change_pu']:+.4f}",
-            f"{row['final_freq_dev_pu']:+.5f}",
-            "-" if row["stop_time_s"] is None else f"{row['stop_time_s']:.2f}",
-        )
+    table = Table(title="Anticipated and actual results")
+    for col, just in (("#", "right"), ("anticipated", "left"), ("metric", "left"),
+                      ("expected", "right"), ("actual", "right"), ("verdict", "left")):
+        table.add_column(col, justify=just, overflow="fold")
+    counts = {}
+    for number, res in results.items():
+        for e in res["expectations"]:
+            counts[e["verdict"]] = counts.get(e["verdict"], 0) + 1
+            metric = "" if e.get("metric") is None else f"{e['metric']}({e.get('signal') or ''})"
+            style = VERDICT_STYLE.get(e["verdict"], "")
+            table.add_row(str(number), escape(e.get("text") or ""), metric, _expected(e),
+                          _fmt(e.get("actual")), f"[{style}]{e['verdict']}[/]")
     console.print(table)
+    tally = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+    console.print(f"{len(results)} tests, {tally}")
     console.print(f"Run folder: [bold]{summary.folder}[/]")
 
 

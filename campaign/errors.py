@@ -15,3 +15,7 @@ class SimulationError(CampaignError):
 
 class RunError(CampaignError):
     """A run folder cannot be written (it exists already, the disk refuses)."""
+
+
+class RecordingError(CampaignError):
+    """A bench recording is missing, corrupt, or does not fit its plan entry."""

@@ -28,10 +28,11 @@ PACKAGES = ("numpy", "scipy", "pandas", "numba", "pydantic", "PyYAML", "typer")
 
 @dataclass(frozen=True)
 class RunSummary:
-    """What a run produced."""
+    """What a run produced: the folder, each test's trace and its analysis."""
 
     folder: Path
     results: dict[int, SimulationResult]
+    analyses: dict = None
 
 
 def default_run_folder(plan_path: str | Path, runs_root: str | Path = "runs") -> Path:
@@ -55,9 +56,13 @@ def _versions() -> dict[str, str]:
     return out
 
 
-def write_trace(result: SimulationResult, path: Path) -> None:
-    """Write a simulated test as CSV: ``time_s`` and each signal with its unit suffix."""
-    result.to_pandas().to_csv(path, index=False, float_format="%.7g")
+def write_trace(trace, path: Path) -> None:
+    """Write a test's trace as CSV: ``time_s`` and each signal with its unit suffix."""
+    import pandas as pd
+
+    data = {"time_s": trace.time_s}
+    data.update({f"{k}_pu": v for k, v in trace.signals.items()})
+    pd.DataFrame(data).to_csv(path, index=False, float_format="%.7g")
 
 
 def read_signal_file(plan_dir: Path, test) -> tuple:
@@ -117,6 +122,16 @@ def simulate_plan(
     return results
 
 
+def _analyse(plan: Plan, traces: dict, progress=None) -> dict:
+    from .analysis.results import analyse_test
+
+    out = {}
+    for number, tr in traces.items():
+        out[number] = analyse_test(plan, plan.test(number), tr.time_s, tr.signals,
+                                   getattr(tr, "stop_time_s", None))
+    return out
+
+
 def run_plan(
     plan_path: str | Path,
     out: str | Path | None = None,
@@ -160,8 +175,20 @@ def run_plan(
         raise RunError(f"{folder}: the run folder exists already; runs are never overwritten, "
                        "choose another --out")
 
-    results = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
+    traces = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
+    inputs = [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}] + [
+        {"file": str(plan_path.parent / t.disturbance.path),
+         "sha256": plan_checksum(plan_path.parent / t.disturbance.path)}
+        for t in plan.tests if t.number in traces and t.disturbance.kind == "file"
+    ]
+    analyses = _analyse(plan, traces)
+    write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs)
+    return RunSummary(folder, traces, analyses)
 
+
+def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, traces: dict,
+                     analyses: dict, inputs: list) -> None:
+    """Write a complete run folder atomically (temporary name, then rename)."""
     try:
         folder.parent.mkdir(parents=True, exist_ok=True)
         tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
@@ -173,11 +200,12 @@ def run_plan(
     try:
         shutil.copyfile(plan_path, tmp / "plan.yaml")
         entries = []
-        for number, result in results.items():
+        for number, trace in traces.items():
             tdir = tmp / "tests" / str(number)
             tdir.mkdir(parents=True)
-            write_trace(result, tdir / "trace.csv")
+            write_trace(trace, tdir / "trace.csv")
             test = plan.test(number)
+            initial = getattr(trace, "initial", None)
             entries.append({
                 "number": number,
                 "title": test.title,
@@ -186,9 +214,9 @@ def run_plan(
                 "start_s": test.start_s,
                 "duration_s": test.duration_s,
                 "trace": f"tests/{number}/trace.csv",
-                "initial_conditions": asdict(result.initial),
-                "stop_time_s": result.stop_time_s,
-                "freq_dev_range_pu": list(result.freq_dev_range_pu),
+                "signals": sorted(trace.signals),
+                "initial_conditions": asdict(initial) if initial is not None else None,
+                "stop_time_s": getattr(trace, "stop_time_s", None),
             })
         manifest = {
             "campaign": plan.campaign.title,
@@ -198,22 +226,19 @@ def run_plan(
             "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
             "plan": {"file": str(plan_path), "sha256": plan_checksum(plan_path),
                      "copy": "plan.yaml"},
-            "inputs": [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}] + [
-                {"file": str(plan_path.parent / t.disturbance.path),
-                 "sha256": plan_checksum(plan_path.parent / t.disturbance.path)}
-                for t in plan.tests
-                if t.number in results and t.disturbance.kind == "file"
-            ],
+            "inputs": inputs,
             "versions": _versions(),
             "per_unit_bases": bases(plan),
             "simulation": plan.simulation.model_dump(),
             "tests": entries,
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, default=str) + "\n")
+        results = {"source": source,
+                   "tests": {str(n): a.to_dict() for n, a in analyses.items()}}
+        (tmp / "results.json").write_text(json.dumps(results, indent=1) + "\n")
         if folder.exists():
             raise RunError(f"{folder}: appeared while the run was written; not overwritten")
         tmp.rename(folder)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return RunSummary(folder, results)

@@ -111,10 +111,10 @@ tests:
         signal: TU_pelec
         expected: 0.10
         tolerance: 0.005
-      - text: PID output immediate jump of (kp + kd/Td) x 0.005 pu.
+      - text: PID output immediate jump of about (kp + kd/Td) x 0.005 pu, smoothed by the frequency transducer (0.016 pu).
         metric: immediate_jump
         signal: pid_out
-        expected: 0.0175
+        expected: 0.016
         tolerance: 0.002
       - text: Fast gate opening.
       - text: The power first falls against the gate opening (water hammer).

@@ -1,0 +1,57 @@
+"""The methodology's filter: a zero-phase Butterworth low-pass (fifth order, 0.5 Hz).
+
+It serves the figures and the comparison of slow responses, as in the methodology (Figure
+14). Dead times, slopes and resonances are measured on the unfiltered signals: run
+forward-backward, this filter rings ahead of a step and passes only about a third of a
+0.6 Hz resonance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal
+
+DEFAULT_ORDER = 5
+DEFAULT_CUTOFF_HZ = 0.5
+
+
+def butterworth_sos(fs_hz: float, cutoff_hz: float = DEFAULT_CUTOFF_HZ, order: int = DEFAULT_ORDER):
+    """Second-order sections of a Butterworth low-pass.
+
+    Raises
+    ------
+    ValueError
+        If the cutoff is not within ``0 < cutoff_hz < fs_hz / 2``.
+    """
+    if not 0 < cutoff_hz < fs_hz / 2:
+        raise ValueError(
+            f"the filter's cutoff must satisfy 0 < cutoff_hz < fs_hz/2 "
+            f"(cutoff_hz={cutoff_hz:g}, fs_hz={fs_hz:g} -> fs/2={fs_hz / 2:g})"
+        )
+    if order < 1:
+        raise ValueError(f"the filter's order must be at least 1 (got {order})")
+    return signal.butter(order, cutoff_hz, btype="low", output="sos", fs=fs_hz)
+
+
+def butterworth_lowpass(
+    values, fs_hz: float, cutoff_hz: float = DEFAULT_CUTOFF_HZ, order: int = DEFAULT_ORDER
+) -> np.ndarray:
+    """Zero-phase (forward-backward) Butterworth low-pass of a uniformly sampled signal.
+
+    Parameters
+    ----------
+    values : array_like
+        The signal.
+    fs_hz : float
+        Sample rate [Hz].
+    cutoff_hz : float
+        -3 dB frequency of the one-way filter [Hz] (0.5 Hz in the methodology).
+    order : int
+        Order of the one-way filter (5 in the methodology); forward-backward doubles the
+        attenuation and gives zero phase.
+    """
+    x = np.asarray(values, dtype=float)
+    sos = butterworth_sos(fs_hz, cutoff_hz, order)
+    # odd extension over a few of the filter's time constants, so the ends do not ring
+    padlen = min(x.size - 1, int(3 * fs_hz / cutoff_hz))
+    return signal.sosfiltfilt(sos, x, padtype="odd", padlen=padlen)

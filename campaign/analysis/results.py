@@ -1,0 +1,331 @@
+"""A test's actual results: every figure the methodology asks for, and the verdict of every
+anticipated result of the plan.
+
+Sinus and sweep responses are given against the frequency error, ``-freq_dev`` (the
+governor's input: the PID output rises when the frequency falls).
+
+:func:`analyse_test` works on ``time_s`` and per-unit signals, whether they come from the
+simulator or from a bench recording; :data:`METRICS` names what an anticipated result can
+check.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field, is_dataclass
+
+import numpy as np
+
+from . import frequency as fr
+from . import step as st
+
+STEP_KINDS = {"frequency_step", "frequency_ramp", "gate_ramp", "load_step", "file"}
+POWER_SIGNALS = ("TU_pelec", "TU_pmec", "pmec")
+
+
+@dataclass
+class TestAnalysis:
+    """The figures computed on one test, by family (JSON-ready through :meth:`to_dict`)."""
+
+    number: int
+    kind: str
+    mode: str
+    start_s: float
+    figures: dict = field(default_factory=dict)
+    expectations: list = field(default_factory=list)
+    observations: list = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return _jsonable(asdict(self))
+
+
+def _jsonable(x):
+    if is_dataclass(x):
+        return _jsonable(asdict(x))
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return [_jsonable(v) for v in x.tolist()]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+# ----------------------------------------------------------------- per-family figures
+
+
+def _step_family(t, s, test, plan, out, notes):
+    start = test.start_s
+    figures = {}
+    for name in ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "pmec", "Sim_pelec"):
+        if name in s:
+            figures[name] = st.step_figures(t, s[name], start)
+    out["step"] = figures
+    if "pid_out" in s:
+        jump = st.immediate_jump(t, s["pid_out"], start)
+        out["pid_immediate_jump_pu"] = jump
+        out["pid_rate_per_s"] = st.rate_of_change_per_s(t, s["pid_out"], start + 0.5, start + 5.0)
+    if "gate" in s:
+        out["gate_max_rate_pu_per_s"] = st.max_rate_per_s(t, s["gate"], start)
+        if "pid_out" in s:
+            d_pid = st.dead_time_s(t, s["pid_out"], start)
+            d_gate = st.dead_time_s(t, s["gate"], start)
+            out["gate_delay_after_pid_s"] = d_gate - d_pid
+    hammers = {}
+    if "gate" in s:
+        for name in POWER_SIGNALS:
+            if name in s:
+                hammers[name] = st.water_hammer(t, s[name], s["gate"], start)
+    out["water_hammer"] = hammers
+    wh = hammers.get("TU_pelec") or hammers.get("pmec")
+    if wh is not None and wh.depth_pu != 0.0:
+        direction = "fell" if wh.depth_pu < 0 else "rose"
+        notes.append(
+            f"The power first {direction} by {abs(wh.depth_pu) * 100:.1f} % "
+            f"({abs(wh.depth_pct_of_change):.0f} % of its final change) for {wh.duration_s:.1f} s "
+            f"before following the gate: water hammer."
+        )
+    if "gate" in s and "TU_pelec" in s and test.disturbance.kind == "gate_ramp":
+        d_gate = st.dead_time_s(t, s["gate"], start)
+        # the power's delay: when it crosses back to its initial level, rising with the gate
+        out["power_delay_after_gate_s"] = wh.duration_s if wh is not None and wh.duration_s else (
+            st.dead_time_s(t, s["TU_pelec"], start) - d_gate)
+
+
+def _droop_family(t, s, test, plan, out, notes):
+    gov = plan.governor
+    if test.governor is not None and test.governor.permanent_droop_pu is not None:
+        r = test.governor.permanent_droop_pu
+    else:
+        r = gov.permanent_droop_pu
+    feedback = test.feedback or gov.feedback
+    fb_signal = {"gate": "gate", "pid_output": "pid_out", "power": "TU_pelec"}[feedback]
+    if "freq_dev" not in s or fb_signal not in s or test.disturbance.kind == "gate_ramp":
+        return
+    lf = st.levels(t, s["freq_dev"], test.start_s)
+    lb = st.levels(t, s[fb_signal], test.start_s)
+    d = st.droop_check(lf.change, lb.change, r)
+    out["droop"] = d
+    if math.isfinite(d.measured_droop_pu):
+        agree = "coincides with" if abs(d.error_pu) <= 0.1 * r + 1e-4 else "differs from"
+        notes.append(
+            f"Steady-state frequency deviation {lf.final:+.4f} pu for a {feedback} change of "
+            f"{lb.change:+.4f} pu: a droop of {100 * d.measured_droop_pu:.2f} %, which {agree} "
+            f"the {100 * r:.1f} % setting."
+        )
+
+
+def _closed_loop_family(t, s, test, plan, out, notes, stop_time_s):
+    f = s.get("freq_dev")
+    if f is None:
+        return
+    after = t >= test.start_s
+    out["freq_min_pu"] = float(np.min(f[after]))
+    out["freq_max_pu"] = float(np.max(f[after]))
+    lv = st.levels(t, f, test.start_s)
+    out["freq_final_pu"] = lv.final
+    tail = t >= t[0] + 0.75 * (t[-1] - t[0])
+    excursion = float(np.max(np.abs(f[after] - lv.initial)))
+    tail_spread = float(np.ptp(f[tail] - np.polyval(np.polyfit(t[tail], f[tail], 1), t[tail])))
+    stable = stop_time_s is None and tail_spread <= max(0.1 * excursion, 6 * lv.noise_std, 1e-5)
+    out["stable"] = bool(stable)
+    out["stop_time_s"] = stop_time_s
+    if stop_time_s is not None:
+        notes.append(f"The disturbance was stopped at {stop_time_s:.2f} s: the frequency "
+                     f"deviation reached its limit.")
+    notes.append(
+        f"The island frequency went to {out['freq_min_pu']:+.4f} / {out['freq_max_pu']:+.4f} pu "
+        f"and settled at {lv.final:+.4f} pu; the system is {'stable' if stable else 'not settled'}."
+    )
+
+
+def _sweep_family(t, s, test, plan, out, notes):
+    d = test.disturbance
+    fam = {}
+    if "freq_dev" not in s:
+        return
+    error = -s["freq_dev"]  # responses against the frequency error, as the methodology reads them
+    for name in ("pid_out", "gate", "TU_pelec", "TU_pmec"):
+        if name in s:
+            fam[name] = fr.sweep_response(t, error, s[name], test.start_s, d.start_hz,
+                                          d.end_hz, d.sweep_duration_s, d.law)
+    out["sweep"] = fam
+    out["phase_inversions_hz"] = {k: fr.phase_inversions_hz(v) for k, v in fam.items()}
+    if "TU_pelec" in fam:
+        res = fr.resonance_hz(fam["TU_pelec"])
+        out["resonance_hz"] = res
+        if math.isfinite(res):
+            notes.append(f"The electric power resonates at {res:.2f} Hz (natural frequency "
+                         f"of oscillation).")
+
+
+def _sinus_family(t, s, test, plan, out, notes):
+    d = test.disturbance
+    if "freq_dev" not in s:
+        return
+    period = 1.0 / d.frequency_hz
+    end = test.start_s + (d.sinus_duration_s or (t[-1] - test.start_s))
+    end = min(end, t[-1])
+    n_cycles = math.floor((end - test.start_s) / period)
+    if n_cycles < 2:
+        return
+    # whole cycles after the first (the transient)
+    t_from = test.start_s + period
+    t_to = test.start_s + n_cycles * period
+    fam = {}
+    error = -s["freq_dev"]  # against the frequency error
+    for name in ("pid_out", "gate", "TU_pelec", "TU_pmec"):
+        if name in s:
+            fam[name] = fr.sinus_response(t, error, s[name], d.frequency_hz, t_from, t_to)
+    out["sinus"] = fam
+    if "gate" in fam and "pid_out" in fam:
+        notes.append(
+            f"At {d.frequency_hz:g} Hz the PID output's gain is {fam['pid_out'].gain:.2f} pu/pu at "
+            f"{fam['pid_out'].phase_deg:+.0f} deg; the gate's {fam['gate'].gain:.2f} at "
+            f"{fam['gate'].phase_deg:+.0f} deg."
+        )
+
+
+# ----------------------------------------------------------------- metrics
+
+
+def _step_attr(attr):
+    def get(a, signal):
+        f = a.figures.get("step", {}).get(signal)
+        return getattr(f, attr) if f is not None else None
+    return get
+
+
+def _signal_stat(fn):
+    def get(a, signal):
+        y = a._signals.get(signal)
+        if y is None:
+            return None
+        return float(fn(y[a._time >= a.start_s]))
+    return get
+
+
+def _water_hammer(attr):
+    def get(a, signal):
+        w = a.figures.get("water_hammer", {}).get(signal)
+        return getattr(w, attr) if w is not None else None
+    return get
+
+
+def _family(path, attr=None):
+    def get(a, signal):
+        x = a.figures.get(path)
+        if isinstance(x, dict):
+            x = x.get(signal)
+        if x is not None and attr is not None:
+            x = getattr(x, attr)
+        return x
+    return get
+
+
+METRICS: dict[str, tuple[Callable, str, str]] = {
+    "steady_state_change": (_step_attr("change"), "signal unit", "final minus initial level"),
+    "initial_value": (_step_attr("initial"), "signal unit", "level before the disturbance"),
+    "final_value": (_step_attr("final"), "signal unit", "mean over the last 5 s"),
+    "min_value": (_signal_stat(np.min), "signal unit", "lowest value after the disturbance"),
+    "max_value": (_signal_stat(np.max), "signal unit", "highest value after the disturbance"),
+    "dead_time_s": (_step_attr("dead_time_s"), "s", "first movement beyond the noise"),
+    "rise_time_s": (_step_attr("rise_time_s"), "s", "10-90 % rise time"),
+    "overshoot_pct": (_step_attr("overshoot_pct"), "%", "peak beyond the final level"),
+    "settling_time_s": (_step_attr("settling_time_s"), "s", "into the 5 % band for good"),
+    "immediate_jump": (
+        lambda a, sig: a.figures.get("pid_immediate_jump_pu") if sig in (None, "pid_out") else None,
+        "pu", "jump of the PID output at the disturbance"),
+    "rate_of_change": (
+        lambda a, sig: a.figures.get("pid_rate_per_s") if sig in (None, "pid_out") else (
+            a.figures.get("gate_max_rate_pu_per_s") if sig == "gate" else None),
+        "pu/s", "PID output's rate of increase (0.5-5 s), or the gate's largest speed"),
+    "water_hammer_depth": (_water_hammer("depth_pu"), "pu", "initial power move against the gate"),
+    "water_hammer_pct": (_water_hammer("depth_pct_of_change"), "%", "depth in % of the change"),
+    "water_hammer_duration_s": (_water_hammer("duration_s"), "s", "time against the gate"),
+    "resonance_hz": (lambda a, sig: a.figures.get("resonance_hz"), "Hz", "power's resonance"),
+    "sinus_gain": (_family("sinus", "gain"), "pu/pu", "gain against the frequency error"),
+    "sinus_phase_deg": (_family("sinus", "phase_deg"), "deg",
+                        "phase against the frequency error (-freq_dev)"),
+    "stable": (lambda a, sig: (1.0 if a.figures.get("stable") else 0.0)
+               if "stable" in a.figures else None, "1 = stable", "closed loop settles, no stop"),
+    "droop_pu": (lambda a, sig: a.figures["droop"].measured_droop_pu if "droop" in a.figures
+                 else None, "pu", "measured permanent droop"),
+    "stop_time_s": (lambda a, sig: a.figures.get("stop_time_s"), "s",
+                    "when the disturbance was stopped at a frequency limit"),
+}
+"""Metric name -> (function(analysis, signal), unit, definition)."""
+
+
+def judge(expectation, analysis) -> dict:
+    """Evaluate one anticipated result on a test's analysis.
+
+    Returns a dict with the expectation's fields, ``actual``, ``unit`` and ``verdict``:
+    ``pass``, ``fail``, ``not judged`` (free text) or ``not computed`` (with ``reason``).
+    """
+    row = {k: v for k, v in expectation.model_dump().items()}
+    if expectation.metric is None:
+        row.update(actual=None, verdict="not judged")
+        return row
+    if expectation.metric not in METRICS:
+        row.update(actual=None, verdict="not computed",
+                   reason=f"unknown metric (known: {', '.join(METRICS)})")
+        return row
+    fn, unit, _ = METRICS[expectation.metric]
+    value = fn(analysis, expectation.signal)
+    row["unit"] = unit
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        row.update(actual=None, verdict="not computed",
+                   reason=f"{expectation.metric} cannot be computed on "
+                          f"{expectation.signal or 'this test'}")
+        return row
+    value = float(value)
+    ok = True
+    if expectation.expected is not None:
+        ok &= abs(value - expectation.expected) <= expectation.tolerance
+    if expectation.min is not None:
+        ok &= value >= expectation.min
+    if expectation.max is not None:
+        ok &= value <= expectation.max
+    row.update(actual=value, verdict="pass" if ok else "fail")
+    return row
+
+
+def analyse_test(plan, test, time_s, signals: dict, stop_time_s=None) -> TestAnalysis:
+    """Compute a test's actual results and judge its anticipated results.
+
+    Parameters
+    ----------
+    plan, test
+        The plan and the test (its kind, start, feedback and anticipated results).
+    time_s : ndarray
+        Time of the record [s], the disturbance at ``test.start_s``.
+    signals : dict of ndarray
+        Per-unit signals by bench name; absent ones are skipped.
+    stop_time_s : float, optional
+        When a closed-loop disturbance was stopped at a frequency limit [s].
+    """
+    t = np.asarray(time_s, dtype=float)
+    s = {k: np.asarray(v, dtype=float) for k, v in signals.items()}
+    kind = test.disturbance.kind
+    a = TestAnalysis(test.number, kind, test.mode, test.start_s)
+    out, notes = a.figures, a.observations
+    out["levels"] = {k: st.levels(t, v, test.start_s) for k, v in s.items()}
+    if kind in STEP_KINDS:
+        _step_family(t, s, test, plan, out, notes)
+        _droop_family(t, s, test, plan, out, notes)
+    if test.mode == "closed_loop":
+        _closed_loop_family(t, s, test, plan, out, notes, stop_time_s)
+    if kind == "frequency_sweep":
+        _sweep_family(t, s, test, plan, out, notes)
+    if kind == "sinus":
+        _sinus_family(t, s, test, plan, out, notes)
+    a._time, a._signals = t, s  # for the metrics; not serialised
+    a.expectations = [judge(e, a) for e in test.anticipated]
+    del a._time, a._signals
+    return a
