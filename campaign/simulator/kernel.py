@@ -192,6 +192,12 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
     s1 = np.zeros(3)
     s2 = np.zeros(3)
     vm = 0.0
+    vpss_prev = 0.0
+    # exciter loop: vm is a lag of gain ka/(1+ka) and time constant tr/(1+ka), far shorter
+    # than the step; it is advanced exactly for a PSS output that ramps over the step
+    exc_gain = ka / (1.0 + ka)
+    exc_a = 1.0 - a_exc
+    exc_tau_h = -1.0 / np.log(exc_a) if pss_on and 0.0 < exc_a < 1.0 else 0.0
     fmin_seen = 0.0
     fmax_seen = 0.0
     info[0] = np.nan
@@ -239,6 +245,9 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
                 x = bands[base + 4] * x + (1.0 - bands[base + 4]) * s2[b]
                 vpss += bands[base + 1] * x
             vpss = saturation(vpss, -pss_limit, pss_limit)
+            ramp = (vpss - vpss_prev) * exc_tau_h
+            vm = exc_gain * (vpss - ramp) + (vm - exc_gain * (vpss_prev - ramp)) * exc_a
+            vpss_prev = vpss
             dv = ka * (vpss - vm)
 
         # island load and mechanical power seen by the bench
@@ -375,7 +384,6 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
                 w_state[b] = lag_step(w_state[b], f_isl, bands[base + 0])
                 s1[b] = lag_step(s1[b], x, bands[base + 3])
                 s2[b] = lag_step(s2[b], y1, bands[base + 5])
-            vm = lag_step(vm, ka / (1.0 + ka) * vpss, a_exc)
 
         # island
         if mode == 2:
