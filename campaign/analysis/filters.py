@@ -2,8 +2,10 @@
 
 It serves the figures and the comparison of slow responses, as in the methodology (Figure
 14). Dead times, slopes and resonances are measured on the unfiltered signals: run
-forward-backward, this filter rings ahead of a step and passes only about a third of a
-0.6 Hz resonance.
+forward-backward, this filter rings ahead of a step, and at 0.6 Hz (a penstock resonance)
+it passes a third of the amplitude one way (|H| = 0.37) and a seventh both ways (|H|^2).
+The design is the usual ``butter(5, 0.5 Hz)`` run forward-backward, as ``filtfilt`` does:
+-3 dB one way, -6 dB in all at the cutoff.
 """
 
 from __future__ import annotations

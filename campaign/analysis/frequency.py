@@ -145,46 +145,73 @@ def h1_response(time_s, input_pu, output, f_min_hz=0.01, f_max_hz=5.0, resolutio
 
 
 def sweep_response(
-    time_s, input_pu, output, start_s, start_hz, end_hz, sweep_duration_s,
-    law="logarithmic", points_per_decade=12, cycles=4.0,
+    time_s, input_pu, output, start_s, start_hz, end_hz, sweep_duration_s=None,
+    points_per_decade=20, half_width_bins=8, half_width_rel=0.02,
 ) -> FrequencyResponse:
-    """Windowed sine-by-sine fit along a known sweep.
+    """Frequency response from a swept-sine test: the H1 estimate over the whole sweep.
 
-    At each analysis frequency f, the input and the output are fitted with a sinusoid of
-    frequency f over the ``cycles`` periods where the sweep passes f; gain and phase are the
-    ratio of the two phasors, the quality is the smaller R^2 of the fits.
+    The record from the disturbance to the end (the sweep and the response's tail) is
+    Fourier-transformed once; in a narrow band of Fourier bins around each analysis
+    frequency the cross- and auto-spectra are summed, ``H1 = sum(X* Y) / sum(|X|^2)``, with the
+    coherence ``|sum(X* Y)|^2 / (sum(|X|^2) sum(|Y|^2))``. Unlike a sliding fit, this does
+    not assume the response is steady while the sweep's frequency moves, so a lightly damped
+    resonance is measured without bias when the response has died out within the record.
+
+    Parameters
+    ----------
+    time_s, input_pu, output : array_like
+        Uniformly sampled record [s] and signals; levels before ``start_s`` are removed.
+    start_s : float
+        Start of the sweep [s].
+    start_hz, end_hz : float
+        The swept band [Hz].
+    points_per_decade : int
+        Analysis frequencies per decade (logarithmically spaced).
+    half_width_bins, half_width_rel : int, float
+        Half width of each band: the larger of ``half_width_bins`` Fourier bins (the bins are
+        1/record-length apart) and ``half_width_rel`` of the frequency. Narrow enough that the
+        response does not change much across it (so that the coherence measures noise and
+        nonlinearity, not the band), wide enough to average the noise where a log sweep puts
+        little energy per bin.
     """
-    from ..simulator.disturbances import sweep_frequency_hz
-
     t = np.asarray(time_s, dtype=float)
     x = np.asarray(input_pu, dtype=float)
     y = np.asarray(output, dtype=float)
-    n = int(np.ceil(np.log10(end_hz / start_hz) * points_per_decade)) + 1
-    freqs = np.geomspace(start_hz, end_hz, n)
-    tau = t - start_s
-    finst = sweep_frequency_hz(tau, start_hz, end_hz, sweep_duration_s, law)
-    gains, phases, quality, fs_out = [], [], [], []
+    dt = float(np.median(np.diff(t)))
+    pre = t < start_s
+    x0 = float(np.mean(x[pre])) if pre.any() else 0.0
+    y0 = float(np.mean(y[pre])) if pre.any() else float(y[0])
+    m = t >= start_s
+    xs, ys = x[m] - x0, y[m] - y0
+    # the output's drift over the record (bench data) would leak into the lowest bands
+    n = xs.size
+    X = np.fft.rfft(xs)
+    Y = np.fft.rfft(ys)
+    fb = np.fft.rfftfreq(n, dt)
+    k = int(np.ceil(np.log10(end_hz / start_hz) * points_per_decade)) + 1
+    freqs = np.geomspace(start_hz, end_hz, k)
+    df = fb[1] - fb[0]
+    out_f, gains, phases, coh = [], [], [], []
+    first = max(int(np.ceil(start_hz / df)), 1)  # bins the sweep excites
+    last = min(int(np.floor(end_hz / df)) + 1, fb.size)
     for f in freqs:
-        # the instant where the sweep passes f, and a window of `cycles` periods around it
-        if law == "logarithmic":
-            tau_f = sweep_duration_s * np.log(f / start_hz) / np.log(end_hz / start_hz)
-        else:
-            tau_f = sweep_duration_s * (f - start_hz) / (end_hz - start_hz)
-        half = 0.5 * cycles / f
-        lo, hi = tau_f - half, tau_f + half
-        lo, hi = max(lo, 0.0), min(hi, sweep_duration_s)
-        m = (tau >= lo) & (tau <= hi)
-        if m.sum() < 8 or hi - lo < 1.0 / f:
+        c = int(round(f / df))
+        hw = max(half_width_bins, int(half_width_rel * f / df))
+        band = slice(max(c - hw, first), min(c + hw + 1, last))
+        if band.start >= band.stop:
             continue
-        # fit with the local instantaneous frequency (nearly constant over the window)
-        fc = float(np.nanmean(finst[m]))
-        r = sinus_response(t[m], x[m], y[m], fc)
-        fs_out.append(fc)
-        gains.append(r.gain)
-        phases.append(r.phase_deg)
-        quality.append(r.quality)
-    phases = np.degrees(np.unwrap(np.radians(phases))) if phases else np.array([])
-    return FrequencyResponse(np.array(fs_out), np.array(gains), np.asarray(phases), np.array(quality))
+        sxy = np.sum(np.conj(X[band]) * Y[band])
+        sxx = np.sum(np.abs(X[band]) ** 2)
+        syy = np.sum(np.abs(Y[band]) ** 2)
+        if sxx <= 0 or syy <= 0:
+            continue
+        h = sxy / sxx
+        out_f.append(f)
+        gains.append(abs(h))
+        phases.append(np.angle(h))
+        coh.append(float(abs(sxy) ** 2 / (sxx * syy)))
+    phases = np.degrees(np.unwrap(phases)) if phases else np.array([])
+    return FrequencyResponse(np.array(out_f), np.array(gains), np.asarray(phases), np.array(coh))
 
 
 def phase_inversions_hz(response: FrequencyResponse, min_coherence=0.9) -> list[float]:

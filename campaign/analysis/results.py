@@ -153,11 +153,14 @@ def _sweep_family(t, s, test, plan, out, notes):
     for name in ("pid_out", "gate", "TU_pelec", "TU_pmec"):
         if name in s:
             fam[name] = fr.sweep_response(t, error, s[name], test.start_s, d.start_hz,
-                                          d.end_hz, d.sweep_duration_s, d.law)
+                                          d.end_hz, d.sweep_duration_s)
     out["sweep"] = fam
     out["phase_inversions_hz"] = {k: fr.phase_inversions_hz(v) for k, v in fam.items()}
     if "TU_pelec" in fam:
-        res = fr.resonance_hz(fam["TU_pelec"])
+        # the peak located on a fine frequency grid
+        fine = fr.sweep_response(t, error, s["TU_pelec"], test.start_s, max(d.start_hz, 0.1),
+                                 d.end_hz, points_per_decade=400)
+        res = fr.resonance_hz(fine)
         out["resonance_hz"] = res
         if math.isfinite(res):
             notes.append(f"The electric power resonates at {res:.2f} Hz (natural frequency "

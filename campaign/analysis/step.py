@@ -114,7 +114,8 @@ def step_figures(time_s, values, start_s, settling_band=0.05, noise_factor=5.0) 
     i90 = np.argmax(frac >= 0.9)
     rise = float(ta[i90] - ta[i10]) if frac.max() >= 0.9 else float("nan")
     ipk = int(np.argmax(frac))
-    overshoot = max(0.0, float(frac[ipk] - 1.0)) * 100.0
+    # beyond the final level by more than the noise
+    overshoot = max(0.0, float(frac[ipk] - 1.0) - 3 * lv.noise_std / abs(change)) * 100.0
     band = max(settling_band * abs(change), 3 * lv.noise_std)
     outside = np.nonzero(np.abs(ya - lv.final) > band)[0]
     if outside.size == 0:
@@ -164,7 +165,7 @@ def max_rate_per_s(time_s, values, start_s, smooth_s=0.2) -> float:
     after = np.nonzero(t >= start_s)[0]
     if after.size <= n:
         return float("nan")
-    ya = y[after]
+    ya = y[max(after[0] - 1, 0):]
     slopes = (ya[n:] - ya[:-n]) / (n * dt)
     return float(slopes[np.argmax(np.abs(slopes))])
 
