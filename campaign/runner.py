@@ -15,11 +15,11 @@ import os
 import platform
 import shutil
 from collections.abc import Callable, Iterable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
-from .errors import RunError
+from .errors import RunError, SimulationError
 from .plan import Plan, load_plan, plan_checksum
 from .simulator import SimulationResult, bases, simulate
 
@@ -31,8 +31,9 @@ class RunSummary:
     """What a run produced: the folder, each test's trace and its analysis."""
 
     folder: Path
-    results: dict[int, SimulationResult]
-    analyses: dict = None
+    results: dict
+    analyses: dict
+    skipped: list = field(default_factory=list)
 
 
 def default_run_folder(plan_path: str | Path, runs_root: str | Path = "runs") -> Path:
@@ -122,6 +123,40 @@ def simulate_plan(
     return results
 
 
+def import_plan(
+    plan: Plan,
+    tests: Iterable[int] | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+    plan_dir: str | Path = ".",
+) -> tuple[dict, list[int]]:
+    """Import the bench recordings of the plan's tests.
+
+    Returns the traces of the tests that have a recording and the numbers of those skipped
+    because they have none (unless asked for by number: then it is an error).
+    """
+    from .bench import load_bench_test
+
+    wanted = None if tests is None else set(tests)
+    chosen = [t for t in plan.tests if wanted is None or t.number in wanted]
+    missing = [t.number for t in chosen if t.recording is None]
+    if wanted is not None and missing:
+        raise RunError(
+            f"--tests: test #{', #'.join(map(str, missing))} has no 'recording' in the plan; "
+            f"tests with one: {', '.join(f'#{t.number}' for t in plan.tests if t.recording)}"
+        )
+    chosen = [t for t in chosen if t.recording is not None]
+    if not chosen:
+        raise RunError("--source bench: no test of the plan declares a 'recording'")
+    traces = {}
+    for i, test in enumerate(chosen):
+        if progress is not None:
+            progress(i, len(chosen), f"Importing test #{test.number}: {test.recording.file}")
+        traces[test.number] = load_bench_test(plan, test, plan_dir)
+    if progress is not None:
+        progress(len(chosen), len(chosen), "done")
+    return traces, missing
+
+
 def _analyse(plan: Plan, traces: dict, progress=None) -> dict:
     from .analysis.results import analyse_test
 
@@ -147,8 +182,9 @@ def run_plan(
         The plan file.
     out : path, optional
         The run folder to create; ``runs/<plan>-<time>`` if absent. It must not exist.
-    source : {'sim'}
-        Where the traces come from: the simulator.
+    source : {'sim', 'bench'}
+        Where the traces come from: the simulator, or the bench recordings the plan's tests
+        declare (tests without one are skipped).
     tests : iterable of int, optional
         Test numbers to run; all if absent.
     progress : callable(done, total, label), optional
@@ -160,8 +196,8 @@ def run_plan(
     """
     plan_path = Path(plan_path)
     plan = load_plan(plan_path)
-    if source != "sim":
-        raise RunError(f"--source {source}: unknown source; expected 'sim'")
+    if source not in ("sim", "bench"):
+        raise RunError(f"--source {source}: unknown source; expected 'sim' or 'bench'")
     if tests is not None:
         known = {t.number for t in plan.tests}
         missing = sorted(set(tests) - known)
@@ -175,19 +211,51 @@ def run_plan(
         raise RunError(f"{folder}: the run folder exists already; runs are never overwritten, "
                        "choose another --out")
 
-    traces = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
-    inputs = [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}] + [
-        {"file": str(plan_path.parent / t.disturbance.path),
-         "sha256": plan_checksum(plan_path.parent / t.disturbance.path)}
-        for t in plan.tests if t.number in traces and t.disturbance.kind == "file"
-    ]
+    skipped: list[int] = []
+    inputs = [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}]
+    if source == "sim":
+        try:
+            traces = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
+        except SimulationError as exc:
+            raise SimulationError(f"{plan_path}: {exc}") from None
+        inputs += [
+            {"file": str(plan_path.parent / t.disturbance.path),
+             "sha256": plan_checksum(plan_path.parent / t.disturbance.path)}
+            for t in plan.tests if t.number in traces and t.disturbance.kind == "file"
+        ]
+    else:
+        traces, skipped = import_plan(plan, tests, progress, plan_dir=plan_path.parent)
+        inputs += [{"file": str(tr.source), "sha256": tr.sha256} for tr in traces.values()]
     analyses = _analyse(plan, traces)
-    write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs)
-    return RunSummary(folder, traces, analyses)
+    write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs, skipped)
+    return RunSummary(folder, traces, analyses, skipped)
+
+
+def _initial_conditions(plan: Plan, number: int, trace) -> dict:
+    """Initial conditions as planned (the model's steady state) and, for a bench trace, as
+    measured before the disturbance."""
+    from .analysis.step import levels
+    from .simulator import initial_conditions
+
+    initial = getattr(trace, "initial", None)
+    if initial is None:
+        initial, _ = initial_conditions(plan, plan.test(number))
+    out = {"model": asdict(initial)}
+    if not hasattr(trace, "initial"):
+        u = plan.unit
+        measured = {}
+        for name, key, scale in (("TU_pelec", "power_mw", u.rated_turbine_power_mw),
+                                 ("gate", "stroke_pct", 100.0), ("head", "net_head_m",
+                                 u.rated_net_head_m), ("flow", "flow_m3s", u.rated_flow_m3s)):
+            if name in trace.signals:
+                lv = levels(trace.time_s, trace.signals[name], plan.test(number).start_s)
+                measured[key] = lv.initial * scale
+        out["measured"] = measured
+    return out
 
 
 def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, traces: dict,
-                     analyses: dict, inputs: list) -> None:
+                     analyses: dict, inputs: list, skipped: list | None = None) -> None:
     """Write a complete run folder atomically (temporary name, then rename)."""
     try:
         folder.parent.mkdir(parents=True, exist_ok=True)
@@ -205,7 +273,6 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
             tdir.mkdir(parents=True)
             write_trace(trace, tdir / "trace.csv")
             test = plan.test(number)
-            initial = getattr(trace, "initial", None)
             entries.append({
                 "number": number,
                 "title": test.title,
@@ -215,8 +282,9 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
                 "duration_s": test.duration_s,
                 "trace": f"tests/{number}/trace.csv",
                 "signals": sorted(trace.signals),
-                "initial_conditions": asdict(initial) if initial is not None else None,
+                "initial_conditions": _initial_conditions(plan, number, trace),
                 "stop_time_s": getattr(trace, "stop_time_s", None),
+                "notes": list(getattr(trace, "notes", [])),
             })
         manifest = {
             "campaign": plan.campaign.title,
@@ -231,6 +299,8 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
             "per_unit_bases": bases(plan),
             "simulation": plan.simulation.model_dump(),
             "tests": entries,
+            "skipped": [{"number": n, "reason": "no recording in the plan"}
+                        for n in (skipped or [])],
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, default=str) + "\n")
         results = {"source": source,
@@ -239,6 +309,10 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
         if folder.exists():
             raise RunError(f"{folder}: appeared while the run was written; not overwritten")
         tmp.rename(folder)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise RunError(f"{folder}: cannot write the run folder ({exc.strerror or exc}); "
+                       "nothing was kept") from None
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

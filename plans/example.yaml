@@ -121,6 +121,15 @@ tests:
         metric: water_hammer_depth
         signal: TU_pelec
         max: 0.0
+    recording:
+      file: bench/test1.csv
+      time_channel: Time
+      channels: &open_loop_channels
+        freq_dev: {name: Delta_F_inj, unit: Hz}
+        pid_out: {name: PID_out, unit: "%"}
+        gate: {name: Gate_stroke, unit: mm}
+        TU_pelec: {name: TU_pelec, unit: MW}
+        TU_pmec: {name: TU_pmec, unit: MW}
 
   - number: 2
     title: Frequency sweep 0.01-5 Hz, gate feedback
@@ -139,6 +148,10 @@ tests:
         signal: TU_pelec
         min: 0.5
         max: 2.5
+    recording:
+      file: bench/test2.csv
+      time_channel: Time
+      channels: *open_loop_channels
 
   - number: 3
     title: 0.05 Hz frequency sinus, gate feedback
@@ -155,6 +168,10 @@ tests:
         signal: pid_out
         min: 0.0
       - text: Gate and power follow with a phase lag; the power shows the water hammer.
+    recording:
+      file: bench/test3.csv
+      time_channel: Time
+      channels: *open_loop_channels
 
   - number: 4
     title: Load step +5 %, gate feedback
@@ -180,6 +197,16 @@ tests:
         signal: freq_dev
         min: 1
       - text: Because of gate feedback, the final frequency deviation is the droop times the final gate change.
+    recording:
+      file: bench/test4.cfg
+      channels: &closed_loop_channels
+        freq_dev: {name: Sim_freq_dev, unit: Hz}
+        pid_out: {name: PID_out, unit: "%"}
+        gate: {name: Gate_stroke, unit: mm}
+        TU_pelec: {name: TU_pelec, unit: MW}
+        TU_pmec: {name: TU_pmec, unit: MW}
+        Sim_pmec: {name: Sim_pmec, unit: MW}
+        Sim_pelec: {name: Sim_pelec, unit: MW}
 
   - number: 5
     title: Load step +5 % with PSS emulation (low band)
@@ -198,6 +225,12 @@ tests:
         metric: stable
         signal: freq_dev
         min: 1
+    recording:
+      file: bench/test5.csv
+      time_channel: Time
+      channels:
+        <<: *closed_loop_channels
+        pss_dv: {name: PSS_dV, unit: pu}
 
   - number: 6
     title: Load step +5 % without PSS emulation
@@ -213,6 +246,10 @@ tests:
         metric: stable
         signal: freq_dev
         min: 1
+    recording:
+      file: bench/test6.csv
+      time_channel: Time
+      channels: *closed_loop_channels
 
   - number: 7
     title: Positive frequency step +0.005 pu, power feedback

@@ -1,0 +1,1 @@
+"""Default report templates (installed as ``campaign.templates``)."""
