@@ -14,7 +14,7 @@ from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from .errors import CampaignError
+from .errors import CampaignError, SimulationError
 
 app = typer.Typer(
     no_args_is_help=True,
@@ -31,7 +31,8 @@ def _user_errors():
     try:
         yield
     except CampaignError as exc:
-        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False,
+                          soft_wrap=True)
         raise typer.Exit(2) from None
     except KeyboardInterrupt:
         err_console.print("interrupted")
@@ -70,7 +71,10 @@ def plan_summary(plan_path: Path) -> dict:
     u = plan.unit
     tests = []
     for t in plan.tests:
-        ic, _ = initial_conditions(plan, t)
+        try:
+            ic, _ = initial_conditions(plan, t)
+        except SimulationError as exc:
+            raise SimulationError(f"{plan_path}: {exc}") from None
         tests.append({
             "number": t.number,
             "title": t.title,
@@ -163,12 +167,14 @@ def plan_cmd(
 @app.command("run")
 def run_cmd(
     plan: Path = typer.Argument(..., help="The plan's YAML file."),
-    source: str = typer.Option("sim", help="Where the traces come from: 'sim' (the simulator)."),
+    source: str = typer.Option(
+        "sim", help="Where the traces come from: 'sim' (the simulator) or 'bench' (the "
+        "recordings the plan's tests declare; tests without one are skipped)."),
     out: Path | None = typer.Option(None, help="Run folder to create (must not exist)."),
     tests: str | None = typer.Option(None, help="Test numbers to run, e.g. 1,4 (all if absent)."),
     as_json: bool = typer.Option(False, "--json", help="Print the run's summary as JSON."),
 ):
-    """Run a plan's tests and write the run folder (manifest, plan, traces)."""
+    """Run a plan's tests, analyse them, judge the anticipated results, write the run folder."""
     from .runner import run_plan
 
     with _user_errors(), _progress() as bar:
@@ -209,7 +215,8 @@ VERDICT_STYLE = {"pass": "green", "fail": "bold red", "not computed": "yellow",
 def _render_run(summary, as_json: bool) -> None:
     results = {n: a.to_dict() for n, a in summary.analyses.items()}
     if as_json:
-        typer.echo(json.dumps({"folder": str(summary.folder), "tests": results}, indent=1))
+        typer.echo(json.dumps({"folder": str(summary.folder), "tests": results,
+                               "skipped": summary.skipped}, indent=1))
         return
     table = Table(title="Anticipated and actual results")
     for col, just in (("#", "right"), ("anticipated", "left"), ("metric", "left"),
@@ -226,6 +233,8 @@ def _render_run(summary, as_json: bool) -> None:
     console.print(table)
     tally = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
     console.print(f"{len(results)} tests, {tally}")
+    if summary.skipped:
+        console.print(f"Skipped (no recording): #{', #'.join(map(str, summary.skipped))}")
     console.print(f"Run folder: [bold]{summary.folder}[/]")
 
 
@@ -243,21 +252,32 @@ def example_plan() -> Path:
 
 @app.command("demo")
 def demo_cmd(
-    out: Path | None = typer.Option(None, help="Run folder to create (must not exist)."),
+    out: Path | None = typer.Option(None, help="Folder to create for the demo's runs (must "
+                                    "not exist); runs/demo-<time> if absent."),
 ):
-    """Run the bundled example plan on the simulator and say where the results are."""
-    from .runner import run_plan
+    """Run the bundled example on the simulator and on its bench recordings."""
+    from .runner import default_run_folder, run_plan
 
     plan = example_plan()
+    folder = out if out is not None else default_run_folder("demo")
     console.print(f"Example plan: {plan}")
-    with _user_errors(), _progress() as bar:
-        task = bar.add_task("Simulating", total=None)
+    with _user_errors():
+        if folder.exists():
+            raise CampaignError(f"{folder}: exists already; the demo never overwrites, "
+                                "choose another --out")
+        summaries = {}
+        for source in ("sim", "bench"):
+            with _progress() as bar:
+                task = bar.add_task(f"{source}", total=None)
 
-        def tick(done, total, label):
-            bar.update(task, completed=done, total=total, description=label)
+                def tick(done, total, label, task=task, bar=bar):
+                    bar.update(task, completed=done, total=total, description=label)
 
-        summary = run_plan(plan, out=out, progress=tick)
-    _render_run(summary, as_json=False)
+                summaries[source] = run_plan(plan, out=folder / source, source=source,
+                                             progress=tick)
+    for source, summary in summaries.items():
+        console.rule(f"{'Simulated' if source == 'sim' else 'Bench'} run")
+        _render_run(summary, as_json=False)
 
 
 def main() -> None:  # pragma: no cover
