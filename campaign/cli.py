@@ -238,6 +238,56 @@ def _render_run(summary, as_json: bool) -> None:
     console.print(f"Run folder: [bold]{summary.folder}[/]")
 
 
+@app.command("validate")
+def validate_cmd(
+    run_dir: Path = typer.Argument(..., help="A bench run folder (campaign run --source bench)."),
+    tests: str | None = typer.Option(None, help="Test numbers to use, e.g. 1,2,3,4 (all if absent)."),
+    write_plan: Path | None = typer.Option(None, "--write-plan",
+                                           help="Write the plan with the fitted extensions here."),
+    as_json: bool = typer.Option(False, "--json", help="Print validation.json."),
+):
+    """Replay a bench run on the plan's model, name what it gets wrong, extend and calibrate it."""
+    from .validation.validate import validate_run
+
+    with _user_errors(), _progress() as bar:
+        task = bar.add_task("Diagnosing", total=None)
+
+        def tick(done, total, label):
+            bar.update(task, completed=done, total=total, description=label)
+
+        result = validate_run(run_dir, tests=_parse_tests(tests), write_plan=write_plan,
+                              progress=tick)
+    if as_json:
+        typer.echo(json.dumps(result, indent=1))
+        return
+    style = {"extended": "bold green", "adequate": "green", "unexplained": "bold yellow"}
+    console.print(f"Verdict: [{style.get(result['verdict'], '')}]{result['verdict']}[/]")
+    for line in result["findings"]:
+        console.print(f"- {escape(line)}")
+    for w in result["warnings"]:
+        console.print(f"[yellow]warning:[/] {escape(w)}")
+    table = Table(title="NRMSE per test and signal: plan's model -> extended model")
+    for col in ("#", "signal", "plan", "extended", "gain"):
+        table.add_column(col, justify="right")
+    for n, sigs in result["nrmse"].items():
+        for sig, v in sigs.items():
+            table.add_row(n, sig, f"{100 * v['baseline']:.2f} %", f"{100 * v['extended']:.2f} %",
+                          f"{100 * (v['baseline'] - v['extended']):+.2f} %")
+    console.print(table)
+    rank = Table(title="Hypotheses tried")
+    for col in ("round", "hypothesis", "delta BIC", "residual removed", "cross-validation",
+                "kept", "parameters"):
+        rank.add_column(col, justify="left" if col in ("hypothesis", "parameters") else "right")
+    for r in result["ranking"]:
+        params = ", ".join(f"{k}={v:.4g}" for k, v in r["parameters"].items())
+        rank.add_row(str(r["round"]), r["name"], f"{r['delta_bic']:.0f}",
+                     f"{100 * r['residual_share_removed']:.0f} %", r["cross_validation"],
+                     "yes" if r["kept"] else "", params)
+    console.print(rank)
+    console.print(f"Written: {run_dir / 'validation.json'}"
+                  + (f", {write_plan}" if write_plan else ""))
+
+
 def example_plan() -> Path:
     """The bundled example plan (the methodology's example unit).
 

@@ -95,7 +95,7 @@ def state_at_power(
     def residual(g):
         return state_at_stroke(characteristics, g, gross_head_pu, phi_pu, **kwargs).power_pu - power_pu
 
-    grid = np.linspace(lo, hi, 101)
+    grid = np.linspace(lo, hi, 41)
     powers = np.array([residual(g) + power_pu for g in grid])
     if not (powers.min() <= power_pu <= powers.max()):
         raise ValueError(

@@ -7,6 +7,7 @@ servomotor's 0 %/100 % calibration, speed on the rated speed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -148,14 +149,16 @@ class Curve:
         coefs = np.column_stack([left, p.c, right])
         return cls(breaks, coefs)
 
+    @cached_property
+    def _ppoly(self) -> PPoly:
+        return PPoly(self.coefs, self.breaks, extrapolate=True)
+
     def __call__(self, x):
-        return PPoly(self.coefs, self.breaks, extrapolate=True)(np.asarray(x, dtype=float))
+        return self._ppoly(np.asarray(x, dtype=float))
 
     def derivative(self, x):
         """dy/dx at x."""
-        return PPoly(self.coefs, self.breaks, extrapolate=True).derivative()(
-            np.asarray(x, dtype=float)
-        )
+        return self._ppoly.derivative()(np.asarray(x, dtype=float))
 
 
 @dataclass(frozen=True)

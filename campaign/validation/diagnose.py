@@ -1,0 +1,224 @@
+"""Diagnosis: which structural hypotheses explain what the plan's model gets wrong.
+
+Forward selection: each hypothesis of the library not yet in the model is fitted (with the
+ones already selected held at their values); it is kept only if
+
+1. its information criterion improves on the current model's by more than ``BIC_MARGIN``
+   (``n ln(cost) + k ln(n)``, with ``n`` the residual's independent samples), and
+2. cross-validation across tests agrees: fitted without one test, it still lowers that
+   test's residual, for the majority of tests, and
+3. it removes at least ``MIN_EXCESS_SHARE`` of the residual that the measurement noise does
+   not explain (a wrong cause fitted to an unknown effect removes little of it).
+
+The best such hypothesis enters the model and the search goes on, so that two effects at
+once are found. When none clears the bar, the verdict is ``adequate`` if the residual is what
+the noise explains, ``unexplained`` otherwise; ``extended`` when causes were found.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..plan.schema import Plan
+from . import hypotheses as hyp
+from .fit import (
+    Dataset,
+    correlation_length,
+    fit_parameters,
+    noise_floor,
+    nrmse_table,
+    residuals,
+    stack,
+)
+
+BIC_MARGIN = 10.0
+MIN_EXCESS_SHARE = 0.5
+NOISE_RATIO_ADEQUATE = 2.0
+"""The model is adequate when its cost is within this factor of the noise floor."""
+
+
+@dataclass
+class Trial:
+    """One hypothesis tried in one round of the selection."""
+
+    name: str
+    round: int
+    values: dict
+    uncertainty: dict
+    cost: float
+    bic: float
+    delta_bic: float
+    excess_share: float
+    cv_wins: int
+    cv_tests: int
+    kept: bool
+    warnings: list = field(default_factory=list)
+
+
+@dataclass
+class Diagnosis:
+    """The outcome of a diagnosis."""
+
+    verdict: str
+    causes: dict  # name -> fitted values
+    uncertainty: dict  # name -> parameter -> std
+    trials: list
+    baseline_nrmse: dict
+    extended_nrmse: dict
+    baseline_cost: float
+    extended_cost: float
+    noise_cost: float
+    plan: Plan
+    warnings: list = field(default_factory=list)
+
+
+def _bic(cost: float, n_eff: float, k: int) -> float:
+    return n_eff * math.log(max(cost, 1e-300) / n_eff) + k * math.log(n_eff)
+
+
+def diagnose(
+    plan: Plan,
+    traces: dict,
+    tests=None,
+    library=hyp.LIBRARY,
+    progress: Callable[[int, int, str], None] | None = None,
+    max_causes: int = 3,
+    workers: int | None = None,
+) -> Diagnosis:
+    """Find the causes of the differences between the plan's model and the bench tests.
+
+    Parameters
+    ----------
+    plan : Plan
+        The plan's model (the baseline).
+    traces : dict
+        Test number -> bench trace (``time_s`` and per-unit ``signals``).
+    tests : list of int, optional
+        Tests to use; all the traces' if absent.
+    library : sequence of Hypothesis
+        The hypotheses to try.
+    progress : callable(done, total, label), optional
+    max_causes : int
+        At most this many causes are selected.
+    workers : int, optional
+        Processes fitting hypotheses side by side (the machine's cores if absent; 1 to fit
+        in this process).
+    """
+    ds = Dataset.build(plan, traces, tests)
+    floor = noise_floor(ds)
+    base_res = residuals(ds, plan)
+    base_vec = stack(base_res)
+    base_cost = float(base_vec @ base_vec)
+    n_eff = max(base_vec.size / correlation_length(base_vec), 10.0)
+    current = plan
+    selected: dict = {}
+    uncertainty: dict = {}
+    trials: list[Trial] = []
+    cost = base_cost
+    bic = _bic(cost, n_eff, 0)
+    k_total = 0
+    remaining = list(library)
+    done, total = 0, len(remaining)
+    workers = workers or min(os.cpu_count() or 1, 4)
+    pool = _pool(workers) if workers > 1 else None
+    try:
+        for rnd in range(1, max_causes + 1):
+            if not remaining or cost <= NOISE_RATIO_ADEQUATE * floor:
+                break  # nothing left that the noise does not explain
+            jobs = [(ds, current, h.name, rnd, cost, bic, k_total, n_eff, floor) for h in remaining]
+            round_trials = []
+            results = pool.imap_unordered(_try_job, jobs) if pool else map(_try_job, jobs)
+            for t in results:
+                done += 1
+                round_trials.append(t)
+                if progress is not None:
+                    progress(done, total, f"round {rnd}: {t.name}")
+            round_trials.sort(key=lambda t: [h.name for h in remaining].index(t.name))
+            trials += round_trials
+            keep = [t for t in round_trials if t.kept]
+            if not keep:
+                break
+            best = min(keep, key=lambda t: t.bic)
+            h = hyp.BY_NAME[best.name]
+            selected[best.name] = best.values
+            uncertainty[best.name] = best.uncertainty
+            current = h.apply(current, best.values)
+            cost, bic = best.cost, best.bic
+            k_total += len(h.parameters)
+            remaining = [r for r in remaining if r.name != best.name]
+            total = done + len(remaining)
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()
+    if progress is not None:
+        progress(total, total, "done")
+    ext_res = residuals(ds, current)
+    warnings = [w for t in trials if t.kept and t.name in selected for w in t.warnings]
+    if selected:
+        verdict = "extended"
+        if cost > NOISE_RATIO_ADEQUATE * floor:
+            warnings.append("a residual remains that no hypothesis of the library explains")
+    elif base_cost <= NOISE_RATIO_ADEQUATE * floor:
+        verdict = "adequate"
+    else:
+        verdict = "unexplained"
+    return Diagnosis(verdict, selected, uncertainty, trials, nrmse_table(base_res),
+                     nrmse_table(ext_res), base_cost, float(stack(ext_res) @ stack(ext_res)),
+                     floor, current, warnings)
+
+
+def _pool(workers: int):
+    import multiprocessing as mp
+
+    # fork: the workers inherit the compiled simulator instead of loading it again
+    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+    return ctx.Pool(workers)
+
+
+def _try_job(args) -> Trial:
+    ds, current, name, rnd, cost, bic, k_total, n_eff, floor = args
+    return _try(ds, current, hyp.BY_NAME[name], rnd, cost, bic, k_total, n_eff, floor)
+
+
+def _try(ds, current, h, rnd, cost, bic, k_total, n_eff, floor) -> Trial:
+    names = [p.name for p in h.parameters]
+    lower = np.array([p.lower for p in h.parameters])
+    upper = np.array([p.upper for p in h.parameters])
+    start = h.start(current)
+
+    def build(values, h=h):
+        return h.apply(current, values)
+
+    fit = fit_parameters(ds, build, names, list(lower), list(upper), [start[n] for n in names],
+                         identified_by={n: h.identified_by for n in names})
+    k = k_total + len(names)
+    new_bic = _bic(fit.cost, n_eff, k)
+    share = (cost - fit.cost) / max(cost - floor, 1e-300)
+    wins, n_cv = 0, 0
+    if len(ds.tests) > 1 and new_bic < bic - BIC_MARGIN and fit.jacobian is not None:
+        # leave one test out: the Gauss-Newton step from the fit without that test's rows,
+        # then the held-out test simulated with the parameters it gives
+        rows = ds.rows()
+        for held in ds.tests:
+            train = np.ones(fit.residual.size, dtype=bool)
+            train[rows[held]] = False
+            step, *_ = np.linalg.lstsq(fit.jacobian[train], -fit.residual[train], rcond=None)
+            x = np.clip(fit.x + step, 0.0, 1.0)
+            values = dict(zip(names, lower + (upper - lower) * x, strict=True))
+            before = stack(residuals(ds, current, [held]))
+            try:
+                after = stack(residuals(ds, build(values), [held]))
+            except Exception:  # an unstable set-up found by the step counts as a loss
+                after = before + 1.0
+            n_cv += 1
+            wins += int(after @ after < before @ before)
+    cv_ok = len(ds.tests) < 2 or (n_cv > 0 and wins > n_cv / 2)
+    kept = bool(new_bic < bic - BIC_MARGIN and cv_ok and share >= MIN_EXCESS_SHARE)
+    return Trial(h.name, rnd, fit.values, fit.uncertainty, fit.cost, new_bic, new_bic - bic,
+                 float(share), wins, n_cv, kept, fit.warnings)

@@ -1,0 +1,221 @@
+"""Least-squares fitting of model parameters over several bench tests at once.
+
+The residual of a test and signal is the difference of the simulated and measured changes
+from their pre-disturbance levels (so that transducer offsets, and the small initial
+mismatch the methodology removes "to match the initial condition", do not count), over the
+measured range, after the disturbance, decimated to 10 Hz, and weighted so that every
+test-signal pair counts the same. The
+parameters are fitted within their physical bounds with ``scipy.optimize.least_squares``;
+their uncertainty comes from the Jacobian, the residual variance inflated by the residual's
+correlation length (neighbouring samples of a model error are not independent).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..analysis.step import levels
+from ..errors import SimulationError
+from ..plan.schema import Plan
+from .replay import replay
+
+COMPARED = ("pid_out", "gate", "TU_pelec")
+"""Signals compared in every test; in closed loop the simulated frequency too."""
+
+DECIMATE_HZ = 10.0
+
+
+@dataclass
+class Dataset:
+    """The measured side of a fit: tests, their bench traces, and per-signal scales."""
+
+    plan: Plan
+    traces: dict
+    tests: list[int]
+    scale: dict = field(default_factory=dict)  # (test, signal) -> range [pu]
+    noise: dict = field(default_factory=dict)  # (test, signal) -> noise std [pu]
+    index: dict = field(default_factory=dict)  # test -> sample indices compared
+    level: dict = field(default_factory=dict)  # (test, signal) -> measured pre-disturbance level
+
+    @classmethod
+    def build(cls, plan: Plan, traces: dict, tests=None) -> Dataset:
+        tests = sorted(tests or traces)
+        ds = cls(plan, traces, tests)
+        for n in tests:
+            tr = traces[n]
+            test = plan.test(n)
+            t = np.asarray(tr.time_s)
+            step = max(1, int(round(1.0 / (DECIMATE_HZ * float(np.median(np.diff(t)))))))
+            idx = np.nonzero(t >= test.start_s)[0][::step]
+            ds.index[n] = idx
+            for sig in signals_of(test, tr):
+                y = np.asarray(tr.signals[sig])
+                lv = levels(t, y, test.start_s)
+                ds.scale[(n, sig)] = max(float(np.ptp(y[t >= test.start_s])), 1e-6)
+                ds.noise[(n, sig)] = lv.noise_std
+                ds.level[(n, sig)] = lv.initial
+        return ds
+
+    def rows(self, tests=None) -> dict:
+        """Test -> slice of its rows in the stacked residual."""
+        out, i = {}, 0
+        for n in tests or self.tests:
+            size = self.index[n].size * len(signals_of(self.plan.test(n), self.traces[n]))
+            out[n] = slice(i, i + size)
+            i += size
+        return out
+
+    def pairs(self, tests=None):
+        for n in tests or self.tests:
+            for sig in signals_of(self.plan.test(n), self.traces[n]):
+                yield n, sig
+
+
+def signals_of(test, trace) -> list[str]:
+    sigs = [s for s in COMPARED if s in trace.signals]
+    if test.mode == "closed_loop" and "freq_dev" in trace.signals:
+        sigs.append("freq_dev")
+    return sigs
+
+
+def residuals(ds: Dataset, plan: Plan, tests=None, sims: dict | None = None) -> dict:
+    """Normalised residual vectors by (test, signal) for a candidate plan."""
+    out = {}
+    for n in tests or ds.tests:
+        test = plan.test(n)
+        tr = ds.traces[n]
+        sim = sims[n] if sims is not None else replay(plan, test, tr)
+        idx = ds.index[n]
+        t = sim.time_s
+        for sig in signals_of(test, tr):
+            y = sim.signals[sig]
+            y0 = levels(t, y, test.start_s).initial
+            m = np.asarray(tr.signals[sig])[idx] - ds.level[(n, sig)]
+            out[(n, sig)] = ((y[idx] - y0) - m) / ds.scale[(n, sig)]
+    return out
+
+
+def stack(res: dict) -> np.ndarray:
+    """One vector; each (test, signal) weighted by 1/sqrt(its samples)."""
+    return np.concatenate([v / math.sqrt(v.size) for v in res.values()])
+
+
+def nrmse_table(res: dict) -> dict:
+    """NRMSE by test and signal from normalised residuals."""
+    table: dict = {}
+    for (n, sig), e in res.items():
+        table.setdefault(n, {})[sig] = float(np.sqrt(np.mean(e**2)))
+    return table
+
+
+def noise_floor(ds: Dataset, tests=None) -> float:
+    """The stacked cost a perfect model would leave: the measurement noise alone."""
+    total = 0.0
+    for n, sig in ds.pairs(tests):
+        total += (ds.noise[(n, sig)] / ds.scale[(n, sig)]) ** 2
+    return total
+
+
+@dataclass(frozen=True)
+class Fit:
+    """The outcome of a least-squares fit.
+
+    ``x`` are the parameters scaled to [0, 1] in their bounds, ``jacobian`` the stacked
+    residual's derivative with respect to ``x`` and ``residual`` the stacked residual there.
+    """
+
+    values: dict
+    uncertainty: dict
+    cost: float
+    n_samples: int
+    warnings: list
+    evaluations: int
+    x: np.ndarray = None
+    jacobian: np.ndarray = None
+    residual: np.ndarray = None
+
+
+def correlation_length(residual: np.ndarray) -> float:
+    """Samples until the residual's autocorrelation first falls below 1/e (>= 1)."""
+    r = residual - residual.mean()
+    if r.size < 4 or not np.any(r):
+        return 1.0
+    spectrum = np.fft.rfft(r, 2 * r.size)
+    acf = np.fft.irfft(np.abs(spectrum) ** 2)[: r.size]
+    acf = acf / acf[0]
+    below = np.nonzero(acf < math.exp(-1))[0]
+    return float(max(1, below[0])) if below.size else float(r.size)
+
+
+def fit_parameters(
+    ds: Dataset,
+    build: Callable[[dict], Plan],
+    names: list[str],
+    lower: list[float],
+    upper: list[float],
+    start: list[float],
+    tests=None,
+    max_iterations: int = 8,
+    identified_by: dict | None = None,
+) -> Fit:
+    """Fit parameters ``names`` of the plan ``build(values)`` to the bench tests.
+
+    Parameters are scaled to [0, 1] within their bounds. Returns the values, their standard
+    uncertainties (NaN when not identified), the final cost and warnings naming the
+    parameters the tests cannot identify and the test that would.
+    """
+    lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+    span = hi - lo
+    x0 = np.clip((np.asarray(start, float) - lo) / span, 1e-6, 1 - 1e-6)
+    evals = 0
+
+    def fun(x):
+        nonlocal evals
+        evals += 1
+        values = dict(zip(names, lo + span * x, strict=True))
+        try:
+            return stack(residuals(ds, build(values), tests))
+        except SimulationError:
+            return np.full(sum(ds.index[n].size for n, _ in ds.pairs(tests)), 1e3)
+
+    # a few Gauss-Newton iterations suffice: a cost known to 1e-4 is far within the noise
+    sol = least_squares(fun, x0, bounds=(0.0, 1.0), diff_step=1e-3, max_nfev=max_iterations,
+                        x_scale=1.0, xtol=1e-4, ftol=1e-4)
+    values = dict(zip(names, (lo + span * sol.x).tolist(), strict=True))
+    r = sol.fun
+    n = r.size
+    k = len(names)
+    jac = sol.jac / span  # d residual / d parameter (physical units)
+    inflate = correlation_length(r)
+    s2 = float(r @ r) / max(n - k, 1) * inflate
+    warnings = []
+    unc = {}
+    jtj = jac.T @ jac
+    col = np.sqrt(np.diag(jtj))
+    try:
+        cov = np.linalg.pinv(jtj) * s2
+    except np.linalg.LinAlgError:
+        cov = np.full((k, k), np.nan)
+    for i, name in enumerate(names):
+        unc[name] = float(np.sqrt(cov[i, i])) if cov[i, i] >= 0 else float("nan")
+        rel = col[i] * span[i] / (np.linalg.norm(r) + 1e-12)
+        if col[i] == 0 or rel < 1e-3:
+            unc[name] = float("nan")
+            values[name] = float(start[i])  # not identified: the starting value stands
+            where = (identified_by or {}).get(name)
+            warnings.append(f"{name}: the tests used ({', '.join(f'#{t}' for t in (tests or ds.tests))}) "
+                            f"do not identify it" + (f"; {where} would" if where else ""))
+    d = np.sqrt(np.abs(np.diag(cov))) if np.all(np.isfinite(cov)) else np.zeros(k)
+    if k > 1 and np.all(d > 0):
+        corr = cov / np.outer(d, d)
+        for i in range(k):
+            for j in range(i + 1, k):
+                if abs(corr[i, j]) > 0.98:
+                    warnings.append(f"{names[i]} and {names[j]} are correlated ({corr[i, j]:+.2f}): "
+                                    "the tests identify a combination of them, not each")
+    return Fit(values, unc, float(r @ r), n, warnings, evals, sol.x, sol.jac, r)

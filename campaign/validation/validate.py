@@ -1,0 +1,382 @@
+"""``campaign validate``: replay a bench run on the plan's model, compare, calibrate,
+diagnose, and say what the simulation gets wrong.
+
+The one entry point is :func:`validate_run`; it writes ``RUN_DIR/validation.json`` and the
+overlay traces ``RUN_DIR/validation/<N>.csv`` (measured, plan model, extended model,
+classical model) for the report.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from ..analysis.results import analyse_test
+from ..errors import CampaignError
+from ..plan import load_plan
+from ..plan.schema import Plan
+from . import hypotheses as hyp
+from .compare import compare_signal
+from .diagnose import Diagnosis, diagnose
+from .fit import Dataset, fit_parameters, signals_of
+from .replay import replay
+
+
+class ValidationError(CampaignError):
+    """A run cannot be validated (not a bench run, missing traces, bad --tests)."""
+
+
+@dataclass(frozen=True)
+class Trace:
+    """A test's trace read back from a run folder."""
+
+    time_s: np.ndarray
+    signals: dict
+
+
+def read_run(run_dir: Path) -> tuple[Plan, dict, dict]:
+    """The plan, the manifest and the traces of a run folder."""
+    run_dir = Path(run_dir)
+    manifest_path = run_dir / "manifest.json"
+    if not manifest_path.is_file():
+        raise ValidationError(f"{run_dir}: not a run folder (no manifest.json)")
+    try:
+        manifest = json.loads(manifest_path.read_text())
+    except (OSError, ValueError) as exc:
+        raise ValidationError(f"{manifest_path}: unreadable ({exc})") from None
+    plan = load_plan(run_dir / "plan.yaml")
+    traces = {}
+    for entry in manifest.get("tests", []):
+        path = run_dir / entry["trace"]
+        try:
+            table = pd.read_csv(path)
+        except (OSError, ValueError) as exc:
+            raise ValidationError(f"{path}: unreadable trace ({exc})") from None
+        signals = {c[:-3]: table[c].to_numpy(float) for c in table.columns if c.endswith("_pu")}
+        traces[int(entry["number"])] = Trace(table["time_s"].to_numpy(float), signals)
+    return plan, manifest, traces
+
+
+CALIBRATED = (
+    # (parameter, plan path, lower, upper, the test that identifies it)
+    ("water_starting_time_s", ("unit", "water_starting_time_s"), 0.2, 6.0,
+     "a gate-control ramp or any fast gate movement"),
+    ("opening_rate_pu_per_s", ("servo", "opening_rate_pu_per_s"), 0.005, 1.0,
+     "a large negative frequency step"),
+    ("closing_rate_pu_per_s", ("servo", "closing_rate_pu_per_s"), 0.005, 1.0,
+     "a large positive frequency step"),
+    ("valve_time_constant_s", ("servo", "valve_time_constant_s"), 0.0, 1.0,
+     "the frequency sweep above 1 Hz"),
+    ("a12", ("unit", "a12"), -1.0, 1.0,
+     "an off-line island test or a test with the unit's speed varying (on the bench the "
+     "unit's speed is the grid's)"),
+    ("ab22", ("unit", "ab22"), -1.0, 1.0,
+     "an off-line island test or a test with the unit's speed varying (on the bench the "
+     "unit's speed is the grid's)"),
+    ("kp", ("governor", "kp"), 0.0, 20.0, "any frequency step (the PID output's jump)"),
+    ("ki_per_s", ("governor", "ki_per_s"), 0.0, 5.0, "a frequency step (the PID output's slope)"),
+)
+
+
+def _plan_value(plan: Plan, path):
+    section, key = path
+    if key == "water_starting_time_s":
+        return plan.unit.tw_s
+    return getattr(getattr(plan, section), key)
+
+
+def _with_values(plan: Plan, values: dict) -> Plan:
+    for name, (section, key), *_ in CALIBRATED:
+        if name in values:
+            changes = {key: values[name]}
+            if key == "water_starting_time_s":
+                changes["conduits"] = None
+            plan = plan.model_copy(update={section: getattr(plan, section).model_copy(update=changes)})
+    return plan
+
+
+def calibrate(plan: Plan, traces: dict, tests=None) -> dict:
+    """Fit the plan's uncertain parameters over the tests at once (least squares).
+
+    ``plan`` is the model to calibrate: the plan's, or the one the diagnosis extended.
+
+    Returns the plan's and the fitted values, their uncertainties and warnings for the
+    parameters the tests cannot identify (with the test that would).
+    """
+    ds = Dataset.build(plan, traces, tests)
+    names = [c[0] for c in CALIBRATED]
+    start = [float(np.clip(_plan_value(plan, c[1]), c[2], c[3])) for c in CALIBRATED]
+    fit = fit_parameters(ds, lambda v: _with_values(plan, v), names, [c[2] for c in CALIBRATED],
+                         [c[3] for c in CALIBRATED], start, max_iterations=6,
+                         identified_by={c[0]: c[4] for c in CALIBRATED})
+    return {
+        "plan": dict(zip(names, start, strict=True)),
+        "fitted": fit.values,
+        "uncertainty": fit.uncertainty,
+        "warnings": fit.warnings,
+    }
+
+
+def _step_like(test) -> bool:
+    return test.disturbance.kind in ("frequency_step", "frequency_ramp", "load_step", "gate_ramp")
+
+
+def _tests_list(numbers) -> str:
+    numbers = sorted(numbers)
+    if not numbers:
+        return ""
+    if len(numbers) == 1:
+        return f"Test #{numbers[0]}"
+    return "Tests " + ", ".join(f"#{n}" for n in numbers[:-1]) + f" and #{numbers[-1]}"
+
+
+def _evidence(name: str, plan: Plan, traces: dict, sims: dict, values: dict, tests) -> str:
+    """A sentence of what the measurements show that the plan's model does not."""
+    from ..analysis import step as st
+
+    if name == "servo_dead_time":
+        delays = {}
+        for n in tests:
+            test, tr = plan.test(n), traces[n]
+            if _step_like(test) and "gate" in tr.signals and "pid_out" in tr.signals:
+                d_meas = (st.dead_time_s(tr.time_s, tr.signals["gate"], test.start_s)
+                          - st.dead_time_s(tr.time_s, tr.signals["pid_out"], test.start_s))
+                d_sim = (st.dead_time_s(sims[n].time_s, sims[n].signals["gate"], test.start_s)
+                         - st.dead_time_s(sims[n].time_s, sims[n].signals["pid_out"], test.start_s))
+                if math.isfinite(d_meas) and math.isfinite(d_sim):
+                    delays[n] = (d_meas, d_sim)
+        if delays:
+            mean_meas = np.mean([v[0] for v in delays.values()])
+            mean_sim = np.mean([v[1] for v in delays.values()])
+            return (f"The gate starts moving {mean_meas:.2f} s after the PID output in "
+                    f"{_tests_list(delays)}; the plan's model moves it after {mean_sim:.2f} s.")
+    if name in ("water_starting_time", "turbine_characteristic", "tailwater_rise",
+                "opening_rate_limit", "closing_rate_limit"):
+        rows = []
+        for n in tests:
+            test, tr = plan.test(n), traces[n]
+            if not _step_like(test) or "TU_pelec" not in tr.signals or "gate" not in tr.signals:
+                continue
+            if name == "water_starting_time":
+                wm = st.water_hammer(tr.time_s, tr.signals["TU_pelec"], tr.signals["gate"], test.start_s)
+                ws = st.water_hammer(sims[n].time_s, sims[n].signals["TU_pelec"],
+                                     sims[n].signals["gate"], test.start_s)
+                rows.append(f"{100 * abs(wm.depth_pu):.1f} % against the model's "
+                            f"{100 * abs(ws.depth_pu):.1f} % in Test #{n}")
+            elif name in ("opening_rate_limit", "closing_rate_limit"):
+                rm = st.max_rate_per_s(tr.time_s, tr.signals["gate"], test.start_s)
+                rs = st.max_rate_per_s(sims[n].time_s, sims[n].signals["gate"], test.start_s)
+                rows.append(f"{abs(rm):.3f} pu/s against the model's {abs(rs):.3f} pu/s in Test #{n}")
+            else:
+                lm = st.levels(tr.time_s, tr.signals["TU_pelec"], test.start_s)
+                ls = st.levels(sims[n].time_s, sims[n].signals["TU_pelec"], test.start_s)
+                rows.append(f"{lm.change:+.4f} pu against the model's {ls.change:+.4f} pu in "
+                            f"Test #{n}")
+        if rows:
+            what = {"water_starting_time": "The water hammer's depth is",
+                    "opening_rate_limit": "The gate's fastest speed is",
+                    "closing_rate_limit": "The gate's fastest speed is",
+                    "turbine_characteristic": "The power's steady change is",
+                    "tailwater_rise": "The power's steady change is"}[name]
+            return f"{what} " + "; ".join(rows[:3]) + "."
+    h = hyp.BY_NAME[name]
+    return f"Signature: {h.signature}."
+
+
+def _comparison(plan, test, trace, sim) -> dict:
+    out = {}
+    for sig in signals_of(test, trace):
+        c = compare_signal(trace.time_s, trace.signals[sig], sim.signals[sig], test.start_s)
+        out[sig] = asdict(c)
+    return out
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def validate_run(
+    run_dir: str | Path,
+    tests=None,
+    write_plan: str | Path | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+    workers: int | None = None,
+) -> dict:
+    """Validate the plan's model against a bench run; write ``validation.json``.
+
+    Parameters
+    ----------
+    run_dir : path
+        A run folder made with ``campaign run --source bench``.
+    tests : list of int, optional
+        The tests to use (all the run's if absent).
+    write_plan : path, optional
+        Write the plan with the fitted extensions switched on there (must not exist).
+
+    Returns
+    -------
+    dict
+        What ``validation.json`` holds.
+    """
+    run_dir = Path(run_dir)
+    plan, manifest, traces = read_run(run_dir)
+    if manifest.get("source") != "bench":
+        raise ValidationError(f"{run_dir}: a {manifest.get('source')} run; validation needs a "
+                              "bench run (campaign run PLAN --source bench)")
+    if tests is not None:
+        missing = sorted(set(tests) - set(traces))
+        if missing:
+            raise ValidationError(f"--tests: #{', #'.join(map(str, missing))} not in the run "
+                                  f"(it has {', '.join(f'#{n}' for n in sorted(traces))})")
+        traces = {n: traces[n] for n in tests}
+    if write_plan is not None and Path(write_plan).exists():
+        raise ValidationError(f"--write-plan {write_plan}: exists already; not overwritten")
+    numbers = sorted(traces)
+
+    diag: Diagnosis = diagnose(plan, traces, numbers, progress=progress, workers=workers)
+    base_sims = {n: replay(plan, plan.test(n), traces[n]) for n in numbers}
+    ext_sims = {n: replay(diag.plan, diag.plan.test(n), traces[n]) for n in numbers}
+    classical = {n: replay(plan, plan.test(n), traces[n], turbine_model="ieee") for n in numbers}
+    calibration = calibrate(diag.plan, traces, numbers)
+
+    causes = []
+    for name, values in diag.causes.items():
+        causes.append({
+            "name": name,
+            "parameters": values,
+            "uncertainty": diag.uncertainty.get(name, {}),
+            "evidence": _evidence(name, plan, traces, base_sims, values, numbers),
+            "signature": hyp.BY_NAME[name].signature,
+        })
+    nrmse, gain, comparison, figures = {}, {}, {}, {}
+    for n in numbers:
+        test = plan.test(n)
+        nrmse[str(n)] = {}
+        gain[str(n)] = {}
+        for sig, b in diag.baseline_nrmse.get(n, {}).items():
+            e = diag.extended_nrmse.get(n, {}).get(sig, b)
+            nrmse[str(n)][sig] = {"baseline": b, "extended": e}
+            gain[str(n)][sig] = b - e
+        comparison[str(n)] = {
+            "baseline": _comparison(plan, test, traces[n], base_sims[n]),
+            "extended": _comparison(plan, test, traces[n], ext_sims[n]),
+            "classical": _comparison(plan, test, traces[n], classical[n]),
+        }
+        figures[str(n)] = {
+            "measured": analyse_test(plan, test, traces[n].time_s, traces[n].signals).to_dict()["figures"],
+            "baseline": analyse_test(plan, test, base_sims[n].time_s, base_sims[n].signals).to_dict()["figures"],
+        }
+    findings = _findings(diag, causes, nrmse)
+    result = {
+        "run": str(run_dir),
+        "tests": numbers,
+        "verdict": diag.verdict,
+        "causes": causes,
+        "nrmse": nrmse,
+        "nrmse_definition": "RMS of (simulated - measured) changes from their pre-disturbance "
+                            "levels after the disturbance, over the measured range after it",
+        "gain": gain,
+        "findings": findings,
+        "warnings": diag.warnings + calibration["warnings"],
+        "ranking": [
+            {"name": t.name, "round": t.round, "delta_bic": t.delta_bic,
+             "residual_share_removed": t.excess_share, "cross_validation": f"{t.cv_wins}/{t.cv_tests}",
+             "kept": t.kept, "parameters": t.values, "uncertainty": t.uncertainty}
+            for t in sorted(diag.trials, key=lambda t: (t.round, t.delta_bic))
+        ],
+        "cost": {"baseline": diag.baseline_cost, "extended": diag.extended_cost,
+                 "noise": diag.noise_cost},
+        "calibration": calibration,
+        "comparison": comparison,
+        "figures": figures,
+    }
+    result = _jsonable(result)
+    _write_overlays(run_dir, numbers, traces, base_sims, ext_sims, classical)
+    tmp = run_dir / f".validation.json.partial-{os.getpid()}"
+    tmp.write_text(json.dumps(result, indent=1) + "\n")
+    tmp.replace(run_dir / "validation.json")
+    if write_plan is not None:
+        write_extended_plan(run_dir / "plan.yaml", diag.plan, write_plan)
+        result["extended_plan"] = str(write_plan)
+    return result
+
+
+def _findings(diag: Diagnosis, causes: list, nrmse: dict) -> list[str]:
+    out = []
+    worst = sorted(((v["baseline"], int(n), s) for n, d in nrmse.items() for s, v in d.items()),
+                   reverse=True)[:3]
+    for b, n, s in worst:
+        out.append(f"The plan's model misses {s} in Test #{n} by {100 * b:.1f} % (NRMSE).")
+    for c in causes:
+        params = ", ".join(f"{k} = {v:.4g} +/- {c['uncertainty'].get(k, float('nan')):.2g}"
+                           for k, v in c["parameters"].items())
+        out.append(f"Cause: {c['name']} ({params}). {c['evidence']}")
+    if diag.verdict == "adequate":
+        out.append("No hypothesis improves the model beyond what the noise explains: the "
+                   "plan's model is adequate for these tests.")
+    elif diag.verdict == "unexplained":
+        out.append("The model differs from the tests by more than the noise, and no hypothesis "
+                   "of the library explains it: the cause is not named.")
+    return out
+
+
+def _write_overlays(run_dir, numbers, traces, base, ext, classical) -> None:
+    folder = run_dir / "validation"
+    folder.mkdir(exist_ok=True)
+    for n in numbers:
+        data = {"time_s": traces[n].time_s}
+        for label, src in (("measured", traces[n].signals), ("plan", base[n].signals),
+                           ("extended", ext[n].signals), ("classical", classical[n].signals)):
+            for sig in ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pelec"):
+                if sig in src and sig in traces[n].signals:
+                    data[f"{sig}_{label}_pu"] = src[sig]
+        pd.DataFrame(data).to_csv(folder / f"{n}.csv", index=False, float_format="%.7g")
+
+
+def write_extended_plan(original: Path, extended: Plan, out: str | Path) -> None:
+    """Write the plan with the fitted extensions, keeping every other value of the original."""
+    out = Path(out)
+    data = yaml.safe_load(Path(original).read_text())
+    new = extended.model_dump(mode="json", exclude_none=True)
+    for section in ("extensions", "unit", "servo", "governor"):
+        if section in new:
+            merged = dict(data.get(section) or {})
+            merged.update({k: v for k, v in new[section].items()
+                           if k in (data.get(section) or {}) or _differs(extended, section, k)})
+            if section == "unit" and "water_starting_time_s" in new["unit"] and \
+                    extended.unit.conduits is None:
+                merged.pop("conduits", None)
+            data[section] = merged
+    text = ("# Written by campaign validate: the plan with the fitted model extensions.\n"
+            + yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    from ..plan import parse_plan
+
+    parse_plan(text, source=str(out))  # the written plan must load
+    tmp = out.with_name(f".{out.name}.partial-{os.getpid()}")
+    tmp.write_text(text)
+    tmp.replace(out)
+
+
+def _differs(plan: Plan, section: str, key: str) -> bool:
+    from ..plan import schema
+
+    default_model = {"extensions": schema.Extensions}.get(section)
+    if default_model is None:
+        return True
+    return getattr(plan.extensions, key) != default_model.model_fields[key].default
