@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import os
+import shutil
 import sys
 from contextlib import contextmanager
 from importlib import resources
@@ -55,11 +58,14 @@ def _parse_tests(tests: str | None) -> list[int] | None:
     if tests is None:
         return None
     try:
-        return [int(x.strip().lstrip("#")) for x in tests.split(",") if x.strip()]
+        numbers = [int(x.strip().lstrip("#")) for x in tests.split(",") if x.strip()]
     except ValueError:
+        numbers = []
+    if not numbers:
         raise CampaignError(
             f"--tests {tests!r}: expected test numbers separated by commas, e.g. 1,4"
-        ) from None
+        )
+    return numbers
 
 
 def plan_summary(plan_path: Path) -> dict:
@@ -315,16 +321,25 @@ def demo_cmd(
         if folder.exists():
             raise CampaignError(f"{folder}: exists already; the demo never overwrites, "
                                 "choose another --out")
+        # both runs go into a hidden folder renamed at the end: a failure leaves nothing
+        tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
         summaries = {}
-        for source in ("sim", "bench"):
-            with _progress() as bar:
-                task = bar.add_task(f"{source}", total=None)
+        try:
+            for source in ("sim", "bench"):
+                with _progress() as bar:
+                    task = bar.add_task(f"{source}", total=None)
 
-                def tick(done, total, label, task=task, bar=bar):
-                    bar.update(task, completed=done, total=total, description=label)
+                    def tick(done, total, label, task=task, bar=bar):
+                        bar.update(task, completed=done, total=total, description=label)
 
-                summaries[source] = run_plan(plan, out=folder / source, source=source,
-                                             progress=tick)
+                    summaries[source] = run_plan(plan, out=tmp / source, source=source,
+                                                 progress=tick)
+            tmp.rename(folder)
+        finally:
+            if tmp.exists():
+                shutil.rmtree(tmp, ignore_errors=True)
+        summaries = {k: dataclasses.replace(s, folder=folder / s.folder.name)
+                     for k, s in summaries.items()}
     for source, summary in summaries.items():
         console.rule(f"{'Simulated' if source == 'sim' else 'Bench'} run")
         _render_run(summary, as_json=False)

@@ -9,6 +9,7 @@ leaves nothing behind; an existing folder is never written into.
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
 import importlib.metadata
 import json
 import os
@@ -196,6 +197,7 @@ def run_plan(
     """
     plan_path = Path(plan_path)
     plan = load_plan(plan_path)
+    plan_bytes = plan_path.read_bytes()  # the plan as run, even if edited meanwhile
     if source not in ("sim", "bench"):
         raise RunError(f"--source {source}: unknown source; expected 'sim' or 'bench'")
     if tests is not None:
@@ -212,7 +214,7 @@ def run_plan(
                        "choose another --out")
 
     skipped: list[int] = []
-    inputs = [{"file": str(plan_path), "sha256": plan_checksum(plan_path)}]
+    inputs = [{"file": str(plan_path), "sha256": hashlib.sha256(plan_bytes).hexdigest()}]
     if source == "sim":
         try:
             traces = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
@@ -227,7 +229,8 @@ def run_plan(
         traces, skipped = import_plan(plan, tests, progress, plan_dir=plan_path.parent)
         inputs += [{"file": str(tr.source), "sha256": tr.sha256} for tr in traces.values()]
     analyses = _analyse(plan, traces)
-    write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs, skipped)
+    write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs, skipped,
+                     plan_bytes)
     return RunSummary(folder, traces, analyses, skipped)
 
 
@@ -255,7 +258,8 @@ def _initial_conditions(plan: Plan, number: int, trace) -> dict:
 
 
 def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, traces: dict,
-                     analyses: dict, inputs: list, skipped: list | None = None) -> None:
+                     analyses: dict, inputs: list, skipped: list | None = None,
+                     plan_bytes: bytes | None = None) -> None:
     """Write a complete run folder atomically (temporary name, then rename)."""
     try:
         folder.parent.mkdir(parents=True, exist_ok=True)
@@ -266,7 +270,8 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
     except OSError as exc:
         raise RunError(f"{folder}: cannot create the run folder ({exc.strerror})") from None
     try:
-        shutil.copyfile(plan_path, tmp / "plan.yaml")
+        plan_bytes = plan_bytes if plan_bytes is not None else plan_path.read_bytes()
+        (tmp / "plan.yaml").write_bytes(plan_bytes)
         entries = []
         for number, trace in traces.items():
             tdir = tmp / "tests" / str(number)
@@ -292,7 +297,7 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
             "unit": plan.campaign.unit,
             "source": source,
             "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-            "plan": {"file": str(plan_path), "sha256": plan_checksum(plan_path),
+            "plan": {"file": str(plan_path), "sha256": hashlib.sha256(plan_bytes).hexdigest(),
                      "copy": "plan.yaml"},
             "inputs": inputs,
             "versions": _versions(),

@@ -50,7 +50,7 @@ NonNegativeFloat = Annotated[float, Field(ge=0)]
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------- campaign
@@ -115,17 +115,43 @@ class TableCharacteristics(_Model):
     @model_validator(mode="after")
     def _check(self) -> TableCharacteristics:
         if (self.stroke_mm is None) == (self.stroke_pct is None):
-            raise ValueError("give exactly one of stroke_mm or stroke_pct")
-        n = len(self.stroke_mm if self.stroke_mm is not None else self.stroke_pct)
+            got = "both" if self.stroke_mm is not None else "neither"
+            raise ValueError(
+                f"got {got} of stroke_mm and stroke_pct; expected exactly one of stroke_mm [mm] "
+                "or stroke_pct [%]"
+            )
+        stroke = "stroke_mm" if self.stroke_mm is not None else "stroke_pct"
+        n = len(getattr(self, stroke))
         if n < 3 or len(self.flow_m3s) != n or len(self.power_mw) != n:
             raise ValueError(
-                f"stroke, flow_m3s and power_mw must have the same length >= 3 "
-                f"(got {n}, {len(self.flow_m3s)}, {len(self.power_mw)})"
+                f"got {n} {stroke}, {len(self.flow_m3s)} flow_m3s and {len(self.power_mw)} "
+                f"power_mw rows; expected the same number of rows, at least 3"
             )
-        for name in ("stroke_mm", "stroke_pct", "flow_m3s", "power_mw"):
+        if self.stroke_pct is not None:
+            outside = [s for s in self.stroke_pct if not 0.0 <= s <= 100.0]
+            if outside:
+                raise ValueError(
+                    f"stroke_pct: {outside} outside the stroke calibration; expected strokes "
+                    "from 0 % (stroke_closed_mm) to 100 % (stroke_open_mm)"
+                )
+        if self.stroke_mm is not None:
+            steps = np.diff(self.stroke_mm)
+            if not (np.all(steps > 0) or np.all(steps < 0)):
+                raise ValueError(
+                    f"stroke_mm: {self.stroke_mm} is not in order; expected strokes that move "
+                    "strictly from the closed to the open gate, row after row"
+                )
+        for name in ("stroke_pct", "flow_m3s", "power_mw"):
             values = getattr(self, name)
-            if values is not None and np.any(np.diff(values) <= 0):
-                raise ValueError(f"{name} must increase strictly from row to row (got {values})")
+            if values is None:
+                continue
+            bad = np.nonzero(np.diff(values) <= 0)[0]
+            if bad.size:
+                i = int(bad[0])
+                raise ValueError(
+                    f"{name}: row {i + 2} ({values[i + 1]:g}) is not above row {i + 1} "
+                    f"({values[i]:g}); expected values that increase strictly from row to row"
+                )
         return self
 
 
@@ -138,7 +164,8 @@ class Characteristics(_Model):
     @model_validator(mode="after")
     def _one(self) -> Characteristics:
         if (self.polynomial is None) == (self.table is None):
-            raise ValueError("give exactly one of 'polynomial' or 'table'")
+            got = "both" if self.table is not None else "neither"
+            raise ValueError(f"got {got} of 'polynomial' and 'table'; expected exactly one")
         return self
 
 
@@ -187,22 +214,35 @@ class Unit(_Model):
     @model_validator(mode="after")
     def _check(self) -> Unit:
         if self.stroke_open_mm == self.stroke_closed_mm:
-            raise ValueError("stroke_open_mm must differ from stroke_closed_mm")
+            raise ValueError(
+                f"stroke_open_mm: {self.stroke_open_mm:g} mm equals stroke_closed_mm; expected "
+                "the strokes of the open and the closed gate to differ"
+            )
         if self.water_starting_time_s is None and not self.conduits:
-            raise ValueError("give water_starting_time_s or the conduits to compute it")
+            raise ValueError(
+                "water_starting_time_s: missing, and no conduits to compute it; expected "
+                "water_starting_time_s [s] or the conduits (Equation 1)"
+            )
         table = self.characteristics.table
         if table is not None and table.stroke_mm is not None:
             lo, hi = sorted((self.stroke_closed_mm, self.stroke_open_mm))
             outside = [s for s in table.stroke_mm if not lo - 1e-9 <= s <= hi + 1e-9]
             if outside:
                 raise ValueError(
-                    f"characteristics.table.stroke_mm {outside} outside the stroke calibration "
-                    f"{self.stroke_closed_mm:g}-{self.stroke_open_mm:g} mm"
+                    f"characteristics.table.stroke_mm: {outside} outside the stroke calibration; "
+                    f"expected strokes from stroke_closed_mm ({self.stroke_closed_mm:g} mm) to "
+                    f"stroke_open_mm ({self.stroke_open_mm:g} mm)"
+                )
+            if np.any(np.diff(self.stroke_pu(table.stroke_mm)) <= 0):
+                raise ValueError(
+                    f"characteristics.table.stroke_mm: the rows run from the open to the closed "
+                    f"gate (stroke_closed_mm {self.stroke_closed_mm:g} mm, stroke_open_mm "
+                    f"{self.stroke_open_mm:g} mm); expected rows from the closed to the open gate"
                 )
         if self.gross_head_m <= self.head_loss_at_rated_flow_m:
             raise ValueError(
-                f"gross_head_m ({self.gross_head_m}) must exceed head_loss_at_rated_flow_m "
-                f"({self.head_loss_at_rated_flow_m})"
+                f"gross_head_m: {self.gross_head_m:g} m is not above head_loss_at_rated_flow_m "
+                f"({self.head_loss_at_rated_flow_m:g} m); expected a gross head above the loss"
             )
         return self
 
@@ -270,7 +310,10 @@ class Governor(_Model):
     @model_validator(mode="after")
     def _check(self) -> Governor:
         if self.output_min_pu >= self.output_max_pu:
-            raise ValueError("output_min_pu must be below output_max_pu")
+            raise ValueError(
+                f"output_max_pu: {self.output_max_pu:g} is not above output_min_pu "
+                f"({self.output_min_pu:g}); expected output_min_pu < output_max_pu"
+            )
         return self
 
 
@@ -297,11 +340,20 @@ class ValveCharacteristic(_Model):
     @model_validator(mode="after")
     def _check(self) -> ValveCharacteristic:
         if len(self.opening_pu) != len(self.speed_pu_per_s) or len(self.opening_pu) < 2:
-            raise ValueError("opening_pu and speed_pu_per_s need the same length >= 2")
+            raise ValueError(
+                f"got {len(self.opening_pu)} opening_pu and {len(self.speed_pu_per_s)} "
+                "speed_pu_per_s values; expected the same number, at least 2"
+            )
         if np.any(np.diff(self.opening_pu) <= 0):
-            raise ValueError("opening_pu must increase strictly")
+            raise ValueError(
+                f"opening_pu: {self.opening_pu} does not increase; expected strictly "
+                "increasing openings"
+            )
         if np.any(np.diff(self.speed_pu_per_s) < 0):
-            raise ValueError("speed_pu_per_s must not decrease")
+            raise ValueError(
+                f"speed_pu_per_s: {self.speed_pu_per_s} decreases; expected speeds that do "
+                "not decrease with the opening"
+            )
         return self
 
 
@@ -327,7 +379,10 @@ class Servo(_Model):
     @model_validator(mode="after")
     def _check(self) -> Servo:
         if self.position_min_pu >= self.position_max_pu:
-            raise ValueError("position_min_pu must be below position_max_pu")
+            raise ValueError(
+                f"position_max_pu: {self.position_max_pu:g} is not above position_min_pu "
+                f"({self.position_min_pu:g}); expected position_min_pu < position_max_pu"
+            )
         return self
 
 
@@ -354,7 +409,10 @@ class Island(_Model):
     @model_validator(mode="after")
     def _check(self) -> Island:
         if not self.freq_dev_min_pu < 0 < self.freq_dev_max_pu:
-            raise ValueError("the frequency limits must satisfy freq_dev_min_pu < 0 < freq_dev_max_pu")
+            raise ValueError(
+                f"got freq_dev_min_pu {self.freq_dev_min_pu:g} and freq_dev_max_pu "
+                f"{self.freq_dev_max_pu:g}; expected freq_dev_min_pu < 0 < freq_dev_max_pu"
+            )
         return self
 
 
@@ -419,7 +477,7 @@ class Simulation(_Model):
     """Numerical settings of the simulator."""
 
     step_s: float = Field(
-        0.001, gt=0, le=0.01, description="Fixed integration step [s]."
+        0.001, ge=1e-5, le=0.01, description="Fixed integration step [s], 10 us to 10 ms."
     )
     sample_rate_hz: PositiveFloat = Field(100.0, description="Sample rate of the traces [Hz].")
     turbine_model: Literal["characteristic", "ieee", "linear"] = Field(
@@ -434,8 +492,8 @@ class Simulation(_Model):
         n = 1.0 / (self.sample_rate_hz * self.step_s)
         if abs(n - round(n)) > 1e-9 or round(n) < 1:
             raise ValueError(
-                f"1/(sample_rate_hz x step_s) must be a whole number of steps "
-                f"(sample_rate_hz={self.sample_rate_hz}, step_s={self.step_s} -> {n:g})"
+                f"step_s: {self.step_s:g} s gives {n:g} steps per sample at sample_rate_hz "
+                f"{self.sample_rate_hz:g}; expected 1/(sample_rate_hz x step_s) a whole number"
             )
         return self
 
@@ -512,7 +570,8 @@ class OperatingPoint(_Model):
     @model_validator(mode="after")
     def _check(self) -> OperatingPoint:
         if self.power_mw is None and self.stroke_pct is None:
-            raise ValueError("give power_mw and/or stroke_pct")
+            raise ValueError("got neither power_mw nor stroke_pct; expected power_mw [MW] "
+                             "and/or stroke_pct [%]")
         return self
 
 
@@ -538,7 +597,10 @@ class FrequencySweep(_Model):
     @model_validator(mode="after")
     def _check(self) -> FrequencySweep:
         if self.end_hz <= self.start_hz:
-            raise ValueError("end_hz must exceed start_hz")
+            raise ValueError(
+                f"end_hz: {self.end_hz:g} Hz is not above start_hz ({self.start_hz:g} Hz); "
+                "expected start_hz < end_hz"
+            )
         return self
 
 
@@ -608,16 +670,25 @@ class Expectation(_Model):
     def _check(self) -> Expectation:
         if self.metric is None:
             if self.text is None:
-                raise ValueError("give a metric to check or a text")
+                raise ValueError("got neither metric nor text; expected a metric to check or a text")
             if any(v is not None for v in (self.expected, self.tolerance, self.min, self.max)):
-                raise ValueError("expected, tolerance, min and max need a metric")
+                raise ValueError("metric: missing; expected, tolerance, min and max need a metric")
             return self
         if self.signal is not None and self.signal not in SIGNALS:
-            raise ValueError(f"unknown signal {self.signal!r}; expected one of {', '.join(SIGNALS)}")
+            raise ValueError(
+                f"signal: unknown signal {self.signal!r}; expected one of {', '.join(SIGNALS)}"
+            )
         if self.expected is None and self.min is None and self.max is None:
-            raise ValueError("a metric needs 'expected' (with 'tolerance') or 'min'/'max'")
+            raise ValueError(
+                f"metric {self.metric!r} has nothing to check; expected 'expected' (with "
+                "'tolerance') or 'min'/'max'"
+            )
         if self.expected is not None and self.tolerance is None:
-            raise ValueError("'expected' needs a 'tolerance'")
+            raise ValueError("tolerance: missing; expected a tolerance with 'expected'")
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(
+                f"min: {self.min:g} is above max ({self.max:g}); expected min <= max"
+            )
         return self
 
 
@@ -653,7 +724,9 @@ class Recording(_Model):
     def _known(cls, channels: dict[str, Channel]) -> dict[str, Channel]:
         for key in channels:
             if key not in SIGNALS:
-                raise ValueError(f"unknown signal {key!r}; expected one of {', '.join(SIGNALS)}")
+                raise ValueError(
+                    f"{key}: unknown signal {key!r}; expected one of {', '.join(SIGNALS)}"
+                )
         return channels
 
 
@@ -682,17 +755,32 @@ class Test(_Model):
     def _check(self) -> Test:
         kind = self.disturbance.kind
         if self.mode == "open_loop" and kind in CLOSED_LOOP_KINDS:
-            raise ValueError(f"disturbance {kind!r} needs mode closed_loop")
+            raise ValueError(
+                f"disturbance.kind: {kind!r} is a closed-loop disturbance but the test's mode is "
+                f"open_loop; expected mode closed_loop, or one of {', '.join(sorted(OPEN_LOOP_KINDS))}"
+            )
         if self.mode == "closed_loop" and kind in OPEN_LOOP_KINDS:
-            raise ValueError(f"disturbance {kind!r} needs mode open_loop")
+            raise ValueError(
+                f"disturbance.kind: {kind!r} is an open-loop disturbance but the test's mode is "
+                f"closed_loop; expected mode open_loop, or one of {', '.join(sorted(CLOSED_LOOP_KINDS))}"
+            )
         if kind == "file":
             want = "closed_loop" if self.disturbance.target == "load" else "open_loop"
             if self.mode != want:
-                raise ValueError(f"a file signal driving {self.disturbance.target} needs {want}")
+                raise ValueError(
+                    f"disturbance.target: a file signal driving {self.disturbance.target} needs "
+                    f"mode {want} (the test's mode is {self.mode}); expected mode {want}"
+                )
         if self.pss and self.mode != "closed_loop":
-            raise ValueError("pss: true needs mode closed_loop (switch the PSS off in open loop)")
+            raise ValueError(
+                "pss: the PSS emulation needs mode closed_loop (the test's mode is open_loop); "
+                "expected pss: false in open loop"
+            )
         if self.start_s >= self.duration_s:
-            raise ValueError(f"start_s ({self.start_s}) must be before duration_s ({self.duration_s})")
+            raise ValueError(
+                f"start_s: {self.start_s:g} s is not before duration_s ({self.duration_s:g} s); "
+                "expected the disturbance to start within the record"
+            )
         return self
 
 
@@ -727,25 +815,34 @@ class Plan(_Model):
 
     @model_validator(mode="after")
     def _check(self) -> Plan:
-        numbers = [t.number for t in self.tests]
-        dup = sorted({n for n in numbers if numbers.count(n) > 1})
-        if dup:
-            raise ValueError(f"test numbers must be unique (#{', #'.join(map(str, dup))} repeated)")
-        for t in self.tests:
+        first: dict[int, int] = {}
+        for i, t in enumerate(self.tests):
+            if t.number in first:
+                raise ValueError(
+                    f"tests[{i}].number: test #{t.number} is repeated (also tests[{first[t.number]}]);"
+                    " expected each test number once"
+                )
+            first[t.number] = i
+        for i, t in enumerate(self.tests):
             if t.pss and self.pss is None:
-                raise ValueError(f"test #{t.number} has pss: true but the plan has no 'pss' section")
+                raise ValueError(
+                    f"tests[{i}].pss: test #{t.number} has pss: true but the plan has no 'pss' "
+                    "section; expected a 'pss' section (Table 2), or pss: false"
+                )
             if t.day is not None and t.day > self.campaign.days:
                 raise ValueError(
-                    f"test #{t.number} is on day {t.day} but the campaign has {self.campaign.days} days"
+                    f"tests[{i}].day: test #{t.number} is on day {t.day} but campaign.days is "
+                    f"{self.campaign.days}; expected a day from 1 to {self.campaign.days}"
                 )
         ewc = self.extensions.elastic_water_column
         if ewc is not None:
             seg_s = ewc.wave_travel_time_s / ewc.segments
             if seg_s < 5 * self.simulation.step_s:
                 raise ValueError(
-                    f"extensions.elastic_water_column: a segment's travel time "
-                    f"({seg_s:.4g} s) must be at least 5 simulation steps "
-                    f"({5 * self.simulation.step_s:g} s); use fewer segments or a smaller step_s"
+                    f"extensions.elastic_water_column.segments: {ewc.segments} segments of "
+                    f"{seg_s:.4g} s travel time each are too fine for simulation.step_s "
+                    f"{self.simulation.step_s:g} s; expected a segment's travel time of at least "
+                    f"5 steps ({5 * self.simulation.step_s:g} s): fewer segments or a smaller step_s"
                 )
         return self
 

@@ -1,0 +1,385 @@
+"""Plans made from ``plans/example.yaml``, shared by the loader's, the runner's and the CLI's
+tests: a short plan that runs in a second, and bad plans made by editing the example's text.
+
+Each case gives the edit, the key path the one-line error must name, the line it must point
+at (a regular expression matching that line of the edited text) and what the message must say
+is expected.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "plans" / "example.yaml"
+
+
+def example_text() -> str:
+    return EXAMPLE.read_text(encoding="utf-8")
+
+
+SHORT_DURATION_S = 30.0
+
+
+def short_plan(folder: Path, numbers=(1, 4), change=None) -> Path:
+    """The example plan with only the tests ``numbers``, each ``SHORT_DURATION_S`` long.
+
+    The recordings the example's tests declare keep pointing at the example's files.
+    """
+    data = yaml.safe_load(example_text())
+    data["tests"] = [t for t in data["tests"] if t["number"] in numbers]
+    for t in data["tests"]:
+        t["duration_s"] = SHORT_DURATION_S
+        if t.get("recording"):
+            t["recording"]["file"] = str(EXAMPLE.parent / t["recording"]["file"])
+    if change is not None:
+        change(data)
+    path = folder / "short.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def unreachable_test_2(data: dict) -> None:
+    """A change for :func:`short_plan`: 200 MW for test 2 of a 95 MW unit."""
+    data["tests"][1]["operating_point"] = {"power_mw": 200}
+
+
+def leftovers(folder: Path) -> list[str]:
+    """What a run left in ``folder`` besides the plan files (``out``, ``.out.partial-...``)."""
+    return sorted(p.name for p in folder.iterdir() if p.suffix != ".yaml")
+
+
+def replace(old: str, new: str, count: int = 1) -> Callable[[str], str]:
+    """An edit replacing the first ``count`` occurrences of ``old`` (which must be there)."""
+
+    def edit(text: str) -> str:
+        assert text.count(old) >= count, f"{old!r} is not in the example plan"
+        return text.replace(old, new, count)
+
+    return edit
+
+
+def round_trip(change: Callable[[dict], None]) -> Callable[[str], str]:
+    """An edit on the parsed plan, dumped back to YAML."""
+
+    def edit(text: str) -> str:
+        data = yaml.safe_load(text)
+        change(data)
+        return yaml.safe_dump(data, sort_keys=False)
+
+    return edit
+
+
+def line_of(text: str, pattern: str, occurrence: int = 0) -> int:
+    """1-based number of the ``occurrence``-th line that matches ``pattern``."""
+    found = [i + 1 for i, line in enumerate(text.splitlines()) if re.search(pattern, line)]
+    assert len(found) > occurrence, f"no line {occurrence} matching {pattern!r}"
+    return found[occurrence]
+
+
+@dataclass(frozen=True)
+class BadPlan:
+    id: str
+    edit: Callable[[str], str] | None
+    """Example text -> bad text; None: no file at all."""
+    key: str | None
+    """Key path the message names, e.g. ``unit.rated_flow_m3s``."""
+    line: tuple[str, int] | int | None
+    """(pattern, occurrence) of the line the message names in the edited text, or its number."""
+    expected: str
+    """Regular expression of the rest of the message (what was wrong, what is expected)."""
+
+    def write(self, folder: Path) -> tuple[Path, str | None]:
+        """Write the bad plan into ``folder``; return its path and its text."""
+        path = folder / f"{self.id}.yaml"
+        if self.edit is None:
+            return path, None
+        text = self.edit(example_text())
+        path.write_text(text, encoding="utf-8")
+        return path, text
+
+    def location(self, path: Path, text: str | None) -> str:
+        """``file:line`` (or ``file``) as the message must begin."""
+        if isinstance(self.line, int):
+            return f"{path}:{self.line}"
+        if self.line is not None:
+            return f"{path}:{line_of(text, *self.line)}"
+        return str(path)
+
+    def pattern(self, path: Path, text: str | None) -> str:
+        """The whole one-line message, as a regular expression."""
+        out = "^" + re.escape(self.location(path, text)) + ": "
+        if self.key is not None:
+            out += re.escape(self.key) + ": "
+        return out + f".*{self.expected}.*$"
+
+
+TABLE_MM = """\
+  characteristics:
+    table:
+      stroke_mm: [0, 150, 300, 512]
+      flow_m3s: [10, 60, 120, 170]
+      power_mw: [1, 30, 70, 95]
+"""
+POLYNOMIAL = re.compile(r"^  characteristics:\n(?:    .*\n)+", re.M)
+
+
+def characteristics(block: str) -> Callable[[str], str]:
+    """An edit replacing the unit's polynomial characteristics by ``block``."""
+
+    def edit(text: str) -> str:
+        new, n = POLYNOMIAL.subn(block, text, count=1)
+        assert n == 1
+        return new
+
+    return edit
+
+
+def drop_section(name: str) -> Callable[[str], str]:
+    """An edit removing a top-level section and its comment-free body."""
+
+    def edit(text: str) -> str:
+        new, n = re.subn(rf"^{name}:.*\n(?:(?:  .*)?\n)*", "", text, count=1, flags=re.M)
+        assert n == 1
+        return new
+
+    return edit
+
+
+BAD_PLANS = [
+    BadPlan(
+        "missing_key",
+        replace("  rated_flow_m3s: 170\n", ""),
+        "unit.rated_flow_m3s",
+        (r"^unit:", 0),
+        r"missing key; expected rated_flow_m3s: Rated flow Qr \[m3/s\]",
+    ),
+    BadPlan(
+        "unknown_key",
+        replace("  rated_net_head_m: 60\n", "  rated_net_head_m: 60\n  rated_head_ft: 197\n"),
+        "unit.rated_head_ft",
+        (r"^  rated_head_ft:", 0),
+        r"unknown key 'rated_head_ft' .*did you mean 'rated_net_head_m'",
+    ),
+    BadPlan(
+        "wrong_unit_key",
+        replace("  valve_time_constant_s: 0.05", "  valve_time_constant_ms: 50"),
+        "servo.valve_time_constant_ms",
+        (r"valve_time_constant_ms", 0),
+        r"unknown key .*did you mean 'valve_time_constant_s'\?",
+    ),
+    BadPlan(
+        "string_for_number",
+        replace("amplitude_pu: -0.005", "amplitude_pu: five"),
+        "tests[0].disturbance.amplitude_pu",
+        (r"amplitude_pu: five", 0),
+        r"got 'five'; expected a valid number \(Step of injected frequency deviation \[pu\]\)",
+    ),
+    BadPlan(
+        "unit_in_value",
+        replace("  rated_turbine_power_mw: 95\n", "  rated_turbine_power_mw: 95 MW\n"),
+        "unit.rated_turbine_power_mw",
+        (r"rated_turbine_power_mw", 0),
+        r"got '95 MW'; expected a valid number \(Rated turbine power \[MW\]",
+    ),
+    BadPlan(
+        "markup_in_a_value",  # rich markup must not swallow it or raise MarkupError in the CLI
+        replace("  rated_mva: 100\n", '  rated_mva: "[/b] [m3/s]"\n'),
+        "unit.rated_mva",
+        (r"rated_mva:", 0),
+        r"got '\[/b\] \[m3/s\]'; expected a valid number \(Generator rated apparent power \[MVA\]\)$",
+    ),
+    BadPlan(
+        "negative_time_constant",
+        replace("valve_time_constant_s: 0.05", "valve_time_constant_s: -0.1"),
+        "servo.valve_time_constant_s",
+        (r"valve_time_constant_s: -0.1", 0),
+        r"got -0.1; expected a value greater than or equal to 0$",
+    ),
+    BadPlan(
+        "infinite_duration",
+        replace("    duration_s: 300\n", "    duration_s: .inf\n"),
+        "tests[0].duration_s",
+        (r"duration_s: \.inf", 0),
+        r"got inf; expected a finite number \(Record length \[s\]\)",
+    ),
+    BadPlan(
+        "table_stroke_mm_outside_calibration",
+        characteristics(TABLE_MM),
+        "unit.characteristics.table.stroke_mm",
+        (r"stroke_mm: \[0,", 0),
+        r"\[0\.0\] outside the stroke calibration; expected strokes from stroke_closed_mm "
+        r"\(12 mm\) to stroke_open_mm \(512 mm\)",
+    ),
+    BadPlan(
+        "table_stroke_pct_above_100",
+        characteristics(TABLE_MM.replace("stroke_mm: [0, 150, 300, 512]", "stroke_pct: [10, 50, 90, 110]")),
+        "unit.characteristics.table.stroke_pct",
+        (r"stroke_pct: \[10,", 0),
+        r"\[110\.0\] outside the stroke calibration; expected strokes from 0 % .* to 100 %",
+    ),
+    BadPlan(
+        "table_flow_not_increasing",
+        characteristics(TABLE_MM.replace("[0, 150", "[12, 150").replace("[10, 60, 120", "[10, 60, 50")),
+        "unit.characteristics.table.flow_m3s",
+        (r"flow_m3s: \[10, 60, 50", 0),
+        r"row 3 \(50\) is not above row 2 \(60\); expected values that increase strictly",
+    ),
+    BadPlan(
+        "operating_stroke_above_100",
+        replace("{power_mw: 75, stroke_pct: 73}", "{power_mw: 75, stroke_pct: 120}"),
+        "tests[0].operating_point.stroke_pct",
+        (r"stroke_pct: 120", 0),
+        r"got 120; expected a value less than or equal to 100$",
+    ),
+    BadPlan(
+        "yaml_syntax_error",
+        replace("  rated_mva: 100\n", "  rated_mva: 100: MVA\n"),
+        None,
+        (r"rated_mva: 100: MVA", 0),
+        r"YAML syntax error: mapping values are not allowed here \(column \d+\)",
+    ),
+    BadPlan(
+        "yaml_unclosed_bracket",
+        replace("  rated_mva: 100\n", "  rated_mva: [100\n"),
+        None,
+        (r"^  rated_turbine_power_mw", 0),
+        r"YAML syntax error: expected ',' or '\]', but got ':' .*"
+        r"while parsing a flow sequence \(from line \d+\)",
+    ),
+    BadPlan(
+        "yaml_tab",
+        replace("  kp: 2.0\n", "\tkp: 2.0\n"),
+        None,
+        (r"^\tkp", 0),
+        r"YAML syntax error: .*indent with spaces, not tabs",
+    ),
+    BadPlan(
+        "impossible_date",  # YAML reads it as a timestamp, then fails to build the date
+        replace("start_date: 2027-03-08", "start_date: 2027-13-45"),
+        "campaign.start_date",
+        (r"start_date: 2027-13-45", 0),
+        r"got '2027-13-45', which YAML cannot read as a date \(month must be in 1\.\.12\); "
+        r"expected a date \(YYYY-MM-DD\)$",
+    ),
+    BadPlan(
+        "yaml_duplicate_key",
+        replace("  kp: 2.0\n", "  kp: 2.0\n  kp: 3.0\n"),
+        "governor.kp",
+        (r"^  kp: 3.0", 0),
+        r"duplicate key \(first given at line \d+\); expected each key once$",
+    ),
+    BadPlan(
+        "duplicate_test_numbers",
+        replace("  - number: 2\n", "  - number: 1\n"),
+        "tests[1].number",
+        (r"^  - number: 1$", 1),
+        r"test #1 is repeated \(also tests\[0\]\); expected each test number once",
+    ),
+    BadPlan(
+        "closed_loop_disturbance_in_open_loop",
+        replace(
+            "{kind: frequency_step, amplitude_pu: -0.005}", "{kind: load_step, amplitude_pu: 0.05}"
+        ),
+        "tests[0].disturbance.kind",
+        (r"kind: load_step, amplitude_pu: 0.05", 0),
+        r"'load_step' is a closed-loop disturbance but the test's mode is open_loop; "
+        r"expected mode closed_loop",
+    ),
+    BadPlan(
+        "unknown_disturbance_kind",
+        replace("{kind: frequency_step, amplitude_pu: -0.005}", "{kind: frequency_jump, amplitude_pu: -0.005}"),
+        "tests[0].disturbance.kind",
+        (r"kind: frequency_jump", 0),
+        r"unknown disturbance kind 'frequency_jump'; expected kind: one of frequency_step, "
+        r"frequency_ramp, frequency_sweep, sinus, gate_ramp, load_step, file$",
+    ),
+    BadPlan(
+        "disturbance_without_kind",
+        replace("{kind: frequency_step, amplitude_pu: -0.005}", "{amplitude_pu: -0.005}"),
+        "tests[0].disturbance.kind",
+        (r"disturbance: \{amplitude_pu: -0.005\}", 0),
+        r"missing key; expected kind: one of frequency_step, .*, file$",
+    ),
+    BadPlan(
+        "pss_test_without_pss_section",
+        drop_section("pss"),
+        "tests[4].pss",
+        (r"^    pss: true", 0),
+        r"test #5 has pss: true but the plan has no 'pss' section; expected a 'pss' section",
+    ),
+    BadPlan(
+        "pss_in_open_loop",
+        replace("    feedback: power\n", "    feedback: power\n    pss: true\n"),
+        "tests[0].pss",
+        (r"^    pss: true", 0),
+        r"needs mode closed_loop .*; expected pss: false in open loop",
+    ),
+    BadPlan(
+        "unknown_signal_in_anticipated",
+        replace("        signal: TU_pelec\n", "        signal: TU_pelek\n"),
+        "tests[0].anticipated[0].signal",
+        (r"signal: TU_pelek", 0),
+        r"unknown signal 'TU_pelek'; expected one of freq_dev, pid_out, gate, TU_pelec",
+    ),
+    BadPlan(
+        "elastic_segments_too_fine",
+        replace(
+            "steady_state:\n",
+            "extensions:\n  elastic_water_column: {wave_travel_time_s: 0.05, segments: 20}\n\n"
+            "steady_state:\n",
+        ),
+        "extensions.elastic_water_column.segments",
+        (r"segments: 20", 0),
+        r"20 segments of 0.0025 s travel time each are too fine for simulation.step_s 0.001 s; "
+        r"expected a segment's travel time of at least 5 steps \(0.005 s\)",
+    ),
+    BadPlan(
+        "no_water_starting_time",
+        round_trip(lambda d: d["unit"].pop("conduits")),
+        "unit.water_starting_time_s",
+        (r"^unit:", 0),
+        r"missing, and no conduits to compute it; expected water_starting_time_s \[s\] or the "
+        r"conduits \(Equation 1\)",
+    ),
+    BadPlan(
+        "start_after_end",
+        replace("    start_s: 10\n    duration_s: 300\n", "    start_s: 400\n    duration_s: 300\n"),
+        "tests[0].start_s",
+        (r"start_s: 400", 0),
+        r"400 s is not before duration_s \(300 s\); expected the disturbance to start within",
+    ),
+    BadPlan(
+        "section_not_a_mapping",
+        round_trip(lambda d: d.__setitem__("servo", 8.0)),
+        "servo",
+        (r"^servo:", 0),
+        r"got 8.0; expected a mapping of keys",
+    ),
+    BadPlan(
+        "empty_file",
+        lambda text: "",
+        "(top level)",
+        1,
+        r"the file is empty; expected a plan: a YAML mapping with the keys campaign, unit, "
+        r"governor, servo and tests$",
+    ),
+    BadPlan(
+        "yaml_list",
+        lambda text: "- campaign\n- unit\n",
+        "(top level)",
+        (r"^- campaign", 0),
+        r"the file is a YAML list; expected a plan: a YAML mapping",
+    ),
+    BadPlan(
+        "missing_file",
+        None,
+        None,
+        None,
+        r"no such plan file; expected the path of a plan's YAML file$",
+    ),
+]
