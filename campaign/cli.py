@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import dataclasses
 import json
-import os
-import shutil
 import sys
 from contextlib import contextmanager
-from importlib import resources
 from pathlib import Path
 
 import typer
@@ -122,10 +118,28 @@ def plan_summary(plan_path: Path) -> dict:
 def plan_cmd(
     plan: Path = typer.Argument(..., help="The plan's YAML file."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    print_: bool = typer.Option(False, "--print", help="Write the daily planning printout "
+                                "(PDF): one page per test day."),
+    out: Path | None = typer.Argument(None, help="With --print: the PDF to write "
+                                      "(<plan>-planning.pdf if absent)."),
+    templates: Path | None = typer.Option(None, help="A folder of templates in front of the "
+                                          "defaults (with --print)."),
+    html: bool = typer.Option(False, "--html", help="Keep the intermediate HTML (with --print)."),
 ):
     """Validate a plan and print its preparation data, tests and computed initial conditions."""
     with _user_errors():
         summary = plan_summary(plan)
+        if print_:
+            from .report import render_planning
+            from .report.planning import default_planning_pdf
+
+            target = out or default_planning_pdf(plan)
+            if target.exists():
+                raise CampaignError(f"{target}: exists already; not overwritten (give another "
+                                    "file name)")
+            result = render_planning(plan, target, templates_dir=templates, keep_html=html)
+            console.print(f"Planning: [bold]{result.pdf}[/] ({result.pages} pages)")
+            return
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
         return
@@ -294,55 +308,61 @@ def validate_cmd(
                   + (f", {write_plan}" if write_plan else ""))
 
 
-def example_plan() -> Path:
-    """The bundled example plan (the methodology's example unit).
+@app.command("report")
+def report_cmd(
+    run_dir: Path = typer.Argument(..., help="A run folder (campaign run)."),
+    out: Path | None = typer.Option(None, help="The PDF to write (RUN_DIR/report.pdf if absent)."),
+    templates: Path | None = typer.Option(None, help="A folder of templates and stylesheets in "
+                                          "front of the defaults."),
+    html: bool = typer.Option(False, "--html", help="Keep the intermediate HTML beside the PDF."),
+):
+    """Render a run into its PDF report (and write the discussion file once)."""
+    from .report import render_report
 
-    Installed, it is package data (``campaign.examples``); imported from a source checkout,
-    it is the repository's ``plans/example.yaml``.
-    """
-    try:
-        return Path(str(resources.files("campaign.examples") / "example.yaml"))
-    except ModuleNotFoundError:
-        return Path(__file__).resolve().parent.parent / "plans" / "example.yaml"
+    with _user_errors(), _progress() as bar:
+        task = bar.add_task("Figures", total=None)
+
+        def tick(done, total, label):
+            bar.update(task, completed=done, total=total, description=label)
+
+        result = render_report(run_dir, out_pdf=out, templates_dir=templates, keep_html=html,
+                               progress=tick)
+    console.print(f"Report: [bold]{result.pdf}[/] ({result.pages} pages, {result.figures} "
+                  f"figures, {result.seconds:.1f} s)")
+    console.print(f"Discussion: {result.discussion} (edit it and render again)")
+    if result.html:
+        console.print(f"HTML: {result.html}")
+
+
+def example_plan() -> Path:
+    """The bundled example plan (the methodology's example unit)."""
+    from .report.demo import example_plan as bundled
+
+    return bundled()
 
 
 @app.command("demo")
 def demo_cmd(
-    out: Path | None = typer.Option(None, help="Folder to create for the demo's runs (must "
-                                    "not exist); runs/demo-<time> if absent."),
+    out: Path | None = typer.Option(None, help="Folder to create for the demo (must not "
+                                    "exist); runs/demo-<time> if absent."),
 ):
-    """Run the bundled example on the simulator and on its bench recordings."""
-    from .runner import default_run_folder, run_plan
+    """Run the bundled example on the simulator and its bench recordings; render both reports."""
+    from .report.demo import run_demo
 
-    plan = example_plan()
-    folder = out if out is not None else default_run_folder("demo")
-    console.print(f"Example plan: {plan}")
-    with _user_errors():
-        if folder.exists():
-            raise CampaignError(f"{folder}: exists already; the demo never overwrites, "
-                                "choose another --out")
-        # both runs go into a hidden folder renamed at the end: a failure leaves nothing
-        tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
-        summaries = {}
-        try:
-            for source in ("sim", "bench"):
-                with _progress() as bar:
-                    task = bar.add_task(f"{source}", total=None)
+    console.print(f"Example plan: {example_plan()}")
+    with _user_errors(), _progress() as bar:
+        task = bar.add_task("Demo", total=None)
 
-                    def tick(done, total, label, task=task, bar=bar):
-                        bar.update(task, completed=done, total=total, description=label)
+        def tick(stage, done, total, label):
+            bar.update(task, completed=done, total=total, description=f"{stage}: {label}")
 
-                    summaries[source] = run_plan(plan, out=tmp / source, source=source,
-                                                 progress=tick)
-            tmp.rename(folder)
-        finally:
-            if tmp.exists():
-                shutil.rmtree(tmp, ignore_errors=True)
-        summaries = {k: dataclasses.replace(s, folder=folder / s.folder.name)
-                     for k, s in summaries.items()}
-    for source, summary in summaries.items():
+        demo = run_demo(out, progress=tick, plan=example_plan())
+    for source, summary in demo.runs.items():
         console.rule(f"{'Simulated' if source == 'sim' else 'Bench'} run")
         _render_run(summary, as_json=False)
+    for source, rep in demo.reports.items():
+        console.print(f"{'Simulation' if source == 'sim' else 'Bench'} report: "
+                      f"[bold]{rep.pdf}[/] ({rep.pages} pages)")
 
 
 def main() -> None:  # pragma: no cover

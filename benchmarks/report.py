@@ -1,0 +1,63 @@
+"""Time the example campaign's full report: a fresh simulated run of every test (16), then
+``render_report`` on it (context, figures, HTML, PDF).
+
+    python benchmarks/report.py            # prints: report: N pages, F figures, T s
+    python benchmarks/report.py --keep     # keep the run folder and print where it is
+
+Target (from the issue): under 20 s on the project's 2-core machines. The run itself (the
+simulations and their analysis) is timed apart and is not part of T; the report's own
+simulations (the classical model beside each closed loop test) are.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TARGET_S = 20.0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--keep", action="store_true", help="keep the run folder")
+    args = parser.parse_args(argv)
+
+    from campaign.report import render_report
+    from campaign.runner import run_plan
+
+    tmp = Path(tempfile.mkdtemp(prefix="bench-report-"))
+    try:
+        t0 = time.perf_counter()
+        summary = run_plan(ROOT / "plans" / "example.yaml", out=tmp / "run")
+        t_run = time.perf_counter() - t0
+        print(f"run: {len(summary.results)} tests simulated and analysed, {t_run:.1f} s")
+        stages = {}
+
+        def progress(done, total, label):
+            stages.setdefault("figures start", time.perf_counter())
+            stages["figures end"] = time.perf_counter()
+
+        t1 = time.perf_counter()
+        out = render_report(summary.folder, progress=progress)
+        t_report = time.perf_counter() - t1
+        if stages:
+            t_fig = stages["figures end"] - stages["figures start"]
+            print(f"  context and HTML {stages['figures start'] - t1:.1f} s, figures "
+                  f"{t_fig:.1f} s, PDF {t1 + t_report - stages['figures end']:.1f} s")
+        print(f"report: {out.pages} pages, {out.figures} figures, {t_report:.1f} s")
+        print(f"target: < {TARGET_S:g} s: {'met' if t_report < TARGET_S else 'NOT met'}")
+        if args.keep:
+            print(f"run folder: {summary.folder}")
+    finally:
+        if not args.keep:
+            shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,91 @@
+"""The embedded demo: the example plan run on the simulator and on its bundled bench
+recordings, and both reports rendered (what a new user starts with)."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import CampaignError
+
+
+@dataclass
+class DemoOutput:
+    """The demo's folder, its runs by source (``sim``, ``bench``) and their reports."""
+
+    folder: Path
+    plan: Path
+    runs: dict = field(default_factory=dict)
+    reports: dict = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+
+
+def example_plan() -> Path:
+    """The bundled example plan (``campaign.examples``, or the checkout's ``plans/``)."""
+    try:
+        from importlib import resources
+
+        return Path(str(resources.files("campaign.examples") / "example.yaml"))
+    except ModuleNotFoundError:  # pragma: no cover
+        return Path(__file__).resolve().parents[2] / "plans" / "example.yaml"
+
+
+def run_demo(out_dir=None, progress: Callable[[str, int, int, str], None] | None = None,
+             templates_dir=None, plan: Path | None = None) -> DemoOutput:
+    """Run the example plan on the simulator and on the bench recordings, render both reports.
+
+    Parameters
+    ----------
+    out_dir : path, optional
+        Folder to create (must not exist): ``<out>/sim`` and ``<out>/bench`` are the runs,
+        each with its ``report.pdf``. ``runs/demo-<time>`` if absent.
+    plan : path, optional
+        The plan to run instead of the bundled example.
+    progress : callable(stage, done, total, label), optional
+        ``stage`` is ``'sim'``, ``'bench'``, ``'report sim'`` or ``'report bench'``.
+
+    Raises
+    ------
+    CampaignError
+        If the folder exists, or a run or a report fails.
+    """
+    from ..runner import default_run_folder, run_plan
+    from .render import render_report
+
+    plan = Path(plan) if plan is not None else example_plan()
+    folder = Path(out_dir) if out_dir is not None else default_run_folder("demo")
+    if folder.exists():
+        raise CampaignError(f"{folder}: exists already; the demo never overwrites, choose "
+                            "another --out")
+    # everything is written under a hidden name and renamed at the end: a failure leaves
+    # nothing behind
+    tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
+    out = DemoOutput(folder, plan)
+    try:
+        for source in ("sim", "bench"):
+            def tick(done, total, label, stage=source):
+                if progress:
+                    progress(stage, done, total, label)
+
+            out.runs[source] = run_plan(plan, out=tmp / source, source=source, progress=tick)
+        for source, summary in out.runs.items():
+            def tick(done, total, label, stage=f"report {source}"):
+                if progress:
+                    progress(stage, done, total, label)
+
+            out.reports[source] = render_report(summary.folder, templates_dir=templates_dir,
+                                                progress=tick)
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        tmp.rename(folder)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    out.runs = {k: dataclasses.replace(v, folder=folder / k) for k, v in out.runs.items()}
+    out.reports = {k: dataclasses.replace(v, pdf=folder / k / v.pdf.name,
+                                          discussion=folder / k / v.discussion.name)
+                   for k, v in out.reports.items()}
+    return out

@@ -1,0 +1,437 @@
+"""Render in steps: the context from the run, the figures, the HTML, the PDF.
+
+* Templates are ``*.html.j2`` files loaded with ``autoescape=True`` and ``StrictUndefined``
+  from a search path: the user's folder (``--templates DIR``) first, then the defaults of
+  ``campaign.templates``. Any template or stylesheet of the user's folder replaces the
+  default of the same name; the others fall back to the defaults.
+* The stylesheet is ``report.css`` (``planning.css`` for the planning), followed by
+  ``custom.css`` when the search path has one (small company changes without copying the
+  whole stylesheet).
+* The PDF is written by weasyprint with a ``base_url`` (the folder of the figures) and a URL
+  fetcher that refuses everything but local files inside the run folder, the templates'
+  folders and the report's own figures.
+"""
+
+from __future__ import annotations
+
+import mimetypes
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+from .errors import ReportError
+from .formatting import fmt_expected, fmt_fixed, fmt_value
+
+STYLESHEET = "report.css"
+CUSTOM_STYLESHEET = "custom.css"
+
+
+@dataclass(frozen=True)
+class ReportOutput:
+    """What a render produced.
+
+    Attributes
+    ----------
+    pdf : Path
+        The PDF written.
+    html : Path or None
+        The intermediate HTML, when kept (``keep_html``); its figures are in the folder
+        ``<pdf stem>_files`` beside it.
+    discussion : Path or None
+        The run's discussion file (None for the planning).
+    pages : int
+        Pages of the PDF.
+    figures : int
+        Figures in the document.
+    seconds : float
+        Wall time of the render [s].
+    """
+
+    pdf: Path
+    html: Path | None
+    discussion: Path | None
+    pages: int
+    figures: int
+    seconds: float = 0.0
+
+
+def default_templates_dir() -> Path:
+    """The default templates (package data ``campaign.templates``)."""
+    try:
+        from importlib import resources
+
+        return Path(str(resources.files("campaign.templates")))
+    except ModuleNotFoundError:  # pragma: no cover - a source tree without install
+        return Path(__file__).resolve().parents[2] / "templates"
+
+
+def search_path(templates_dir: str | Path | None) -> list[Path]:
+    """The template folders, the user's first.
+
+    Raises
+    ------
+    ReportError
+        If ``templates_dir`` is given but is not a folder.
+    """
+    dirs = []
+    if templates_dir is not None:
+        d = Path(templates_dir)
+        if not d.exists():
+            raise ReportError(f"--templates {d}: no such folder")
+        if not d.is_dir():
+            raise ReportError(f"--templates {d}: not a folder; expected a folder of *.html.j2 "
+                              "templates and *.css stylesheets")
+        dirs.append(d.resolve())
+    dirs.append(default_templates_dir().resolve())
+    return dirs
+
+
+def environment(dirs: list[Path]):
+    """The jinja2 environment on the search path."""
+    from jinja2 import ChoiceLoader, Environment, FileSystemLoader, StrictUndefined
+
+    env = Environment(
+        loader=ChoiceLoader([FileSystemLoader(str(d)) for d in dirs]),
+        autoescape=True,
+        undefined=StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
+    env.filters["num"] = fmt_value
+    env.filters["fixed"] = fmt_fixed
+    env.filters["expected"] = fmt_expected
+
+    def asset_url(name: str) -> str:
+        """URL of a file of the template folders (a logo), the user's first."""
+        for d in dirs:
+            p = (d / name).resolve()
+            if p.is_file() and p.is_relative_to(d):
+                return p.as_uri()
+        raise ReportError(f"asset_url({name!r}): no such file in the templates "
+                          f"({', '.join(map(str, dirs))})")
+
+    env.globals["asset_url"] = asset_url
+    return env
+
+
+def _template_location(exc: BaseException) -> str | None:
+    """``file:line`` of the innermost template frame of an exception raised while rendering."""
+    loc = None
+    tb = exc.__traceback__
+    while tb is not None:
+        name = tb.tb_frame.f_code.co_filename
+        if name.endswith((".j2", ".html", ".css")):
+            loc = f"{name}:{tb.tb_lineno}"
+        tb = tb.tb_next
+    return loc
+
+
+def render_template(env, name: str, context: dict) -> str:
+    """Render a template; every template problem is one line of ReportError."""
+    from jinja2 import TemplateError, TemplateNotFound, TemplateSyntaxError
+
+    try:
+        return env.get_template(name).render(context)
+    except TemplateSyntaxError as exc:
+        where = exc.filename or exc.name or name
+        raise ReportError(f"{where}:{exc.lineno}: template syntax error: {exc.message}") from None
+    except TemplateNotFound as exc:
+        raise ReportError(f"template {exc.name!r} not found (search path: "
+                          f"{', '.join(env.loader.loaders[i].searchpath[0] for i in range(len(env.loader.loaders)))})"
+                          ) from None
+    except ReportError:
+        raise
+    except (TemplateError, TypeError, ValueError, AttributeError, KeyError, IndexError) as exc:
+        where = _template_location(exc) or name
+        message = " ".join(str(exc).split()) or type(exc).__name__
+        raise ReportError(f"{where}: template error: {message}") from None
+
+
+def stylesheets(env) -> list[tuple[str, str]]:
+    """(css text, its folder) of ``report.css`` and of ``custom.css`` if any."""
+    return _styles(env, STYLESHEET)
+
+
+def _styles(env, main: str) -> list[tuple[str, str]]:
+    from jinja2 import TemplateNotFound
+
+    out = []
+    for name in (main, CUSTOM_STYLESHEET):
+        try:
+            source, filename, _ = env.loader.get_source(env, name)
+        except TemplateNotFound:
+            if name == main:
+                raise ReportError(f"stylesheet {name!r} not found in the templates") from None
+            continue
+        out.append((source, str(Path(filename).parent)))
+    return out
+
+
+def headings(html: str) -> list[dict]:
+    """The numbered headings of a rendered document: ``h1.chapter`` and ``h2.section`` with
+    an id, as ``{'kind': 'chapter'|'section', 'id', 'title'}``, in order."""
+    from html.parser import HTMLParser
+
+    class Collect(HTMLParser):
+        def __init__(self):
+            super().__init__(convert_charrefs=True)
+            self.out, self.cur = [], None
+
+        def handle_starttag(self, tag, attrs):
+            a = dict(attrs)
+            classes = (a.get("class") or "").split()
+            kind = {"h1": "chapter", "h2": "section"}.get(tag)
+            if kind and kind in classes and a.get("id"):
+                self.cur = {"kind": kind, "id": a["id"], "title": "", "tag": tag}
+
+        def handle_endtag(self, tag):
+            if self.cur is not None and tag == self.cur["tag"]:
+                self.cur["title"] = " ".join(self.cur["title"].split())
+                del self.cur["tag"]
+                self.out.append(self.cur)
+                self.cur = None
+
+        def handle_data(self, data):
+            if self.cur is not None:
+                self.cur["title"] += data
+
+    p = Collect()
+    p.feed(html)
+    return p.out
+
+
+def render_with_contents(env, name: str, context: dict) -> str:
+    """Render twice: the second time with ``toc``, the headings the first render made."""
+    first = render_template(env, name, {**context, "toc": []})
+    return render_template(env, name, {**context, "toc": headings(first)})
+
+
+# ------------------------------------------------------------------- the URL fetcher
+
+
+def _fetcher_base():
+    try:
+        from weasyprint.urls import URLFetcher
+
+        return URLFetcher
+    except ImportError:  # pragma: no cover - weasyprint < 66
+        return object
+
+
+class LocalFetcher(_fetcher_base()):
+    """weasyprint's URL fetcher that only reads local files inside the allowed folders.
+
+    Every refused URL is kept in :attr:`refused`; every URL asked in :attr:`asked`.
+    """
+
+    def __init__(self, roots):
+        try:
+            super().__init__(fail_on_errors=False)
+        except TypeError:  # pragma: no cover
+            super().__init__()
+        self.roots = [Path(r).resolve() for r in roots]
+        self.asked: list[str] = []
+        self.refused: list[str] = []
+
+    def _allowed(self, url: str) -> Path | None:
+        parsed = urlparse(url)
+        if parsed.scheme != "file" or parsed.netloc not in ("", "localhost"):
+            return None
+        path = Path(unquote(parsed.path)).resolve()
+        if not path.is_file():
+            return None
+        if any(path.is_relative_to(r) for r in self.roots):
+            return path
+        return None
+
+    def fetch(self, url, headers=None):
+        self.asked.append(url)
+        path = self._allowed(url)
+        if path is None:
+            self.refused.append(url)
+            raise ValueError(f"refused: {url} (only local files of the run and the templates)")
+        mime = mimetypes.guess_type(path.name)[0] or "application/octet-stream"
+        from weasyprint.urls import URLFetcherResponse
+
+        return URLFetcherResponse(path.as_uri(), body=path.read_bytes(),
+                                  headers={"Content-Type": mime})
+
+    def __call__(self, url):
+        return self.fetch(url)
+
+
+def write_pdf(html: str, base_dir: Path, out_pdf: Path, css: list[tuple[str, str]],
+              roots, fetcher: LocalFetcher | None = None) -> int:
+    """Lay out the HTML and write the PDF; returns the number of pages."""
+    import logging
+
+    from weasyprint import CSS, HTML
+
+    fetcher = fetcher or LocalFetcher(roots)
+    logging.getLogger("weasyprint").setLevel(logging.ERROR)
+    sheets = [CSS(string=text, base_url=Path(folder).as_uri() + "/", url_fetcher=fetcher)
+              for text, folder in css]
+    doc = HTML(string=html, base_url=base_dir.resolve().as_uri() + "/",
+               url_fetcher=fetcher).render(stylesheets=sheets)
+    tmp = out_pdf.with_name(f".{out_pdf.name}.{os.getpid()}.tmp")
+    try:
+        doc.write_pdf(tmp)
+        os.replace(tmp, out_pdf)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise ReportError(f"{out_pdf}: cannot write the PDF ({exc.strerror})") from None
+    return len(doc.pages)
+
+
+# ------------------------------------------------------------------- figures
+
+
+def make_figures(jobs, folder: Path, progress: Callable | None = None, workers: int | None = None):
+    """Make every figure and save it as ``fig-NN.svg`` in ``folder``.
+
+    With more than one CPU the figures are made by forked worker processes (they inherit
+    the data; nothing is pickled but the job's index).
+    """
+    from .style import save_svg
+
+    folder.mkdir(parents=True, exist_ok=True)
+    total = len(jobs)
+    assign_files(jobs, folder)
+    if progress:
+        progress(0, total, "figures")
+    if workers is None:
+        workers = max(1, min((os.cpu_count() or 1) - 1, 4))
+    if workers > 1 and total > 4 and hasattr(os, "fork"):
+        _make_parallel(jobs, folder, progress, workers)
+        return
+    for i, job in enumerate(jobs, start=1):
+        save_svg(job.make(), folder / f"fig-{i:02d}.svg")
+        if progress:
+            progress(i, total, job.caption)
+
+
+def assign_files(jobs, folder: Path) -> None:
+    """Name each figure's file (``<folder name>/fig-NN.svg``, relative to the base URL)."""
+    for i, job in enumerate(jobs, start=1):
+        job.file = f"{folder.name}/fig-{i:02d}.svg"
+
+
+_JOBS: list = []
+
+
+def _make_one(i: int, path: str) -> int:
+    from .style import save_svg
+
+    save_svg(_JOBS[i].make(), path)
+    return i
+
+
+def _make_parallel(jobs, folder, progress, workers):
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    global _JOBS
+    _JOBS = jobs
+    done = 0
+    try:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
+            futures = [pool.submit(_make_one, i, str(folder / f"fig-{i + 1:02d}.svg"))
+                       for i in range(len(jobs))]
+            for fut in as_completed(futures):
+                i = fut.result()
+                done += 1
+                if progress:
+                    progress(done, len(jobs), jobs[i].caption)
+    finally:
+        _JOBS = []
+
+
+# ------------------------------------------------------------------- the report
+
+
+def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = False,
+                  progress: Callable[[int, int, str], None] | None = None) -> ReportOutput:
+    """Render a run folder into a PDF report.
+
+    Parameters
+    ----------
+    run_dir : path
+        The run folder (``campaign run``'s output, simulation or bench).
+    out_pdf : path, optional
+        The PDF to write; ``RUN_DIR/report.pdf`` if absent.
+    templates_dir : path, optional
+        A folder of templates and stylesheets that replace the defaults of the same name.
+    keep_html : bool
+        Keep the intermediate HTML (``<pdf>.html``) and its figures (``<pdf stem>_files/``).
+    progress : callable(done, total, label), optional
+        Called while the figures are made.
+
+    Returns
+    -------
+    ReportOutput
+
+    Raises
+    ------
+    ReportError
+        A missing or invalid run folder, a bad templates folder, a template error (file and
+        line), a malformed discussion file.
+    """
+    from .context import build_context
+    from .discussion import ensure_discussion, parse_discussion
+    from .run import load_run
+
+    t0 = time.perf_counter()
+    run = load_run(run_dir)
+    dirs = search_path(templates_dir)
+    env = environment(dirs)
+    out_pdf = Path(out_pdf) if out_pdf is not None else run.folder / "report.pdf"
+    if out_pdf.is_dir():
+        raise ReportError(f"--out {out_pdf}: is a folder; expected a PDF file name")
+    if not out_pdf.parent.is_dir():
+        raise ReportError(f"--out {out_pdf}: no such folder {out_pdf.parent}")
+    plan = run.plan
+    tests = [plan.test(n) for n in run.test_numbers]
+    observations = {n: run.result(n).get("observations") or [] for n in run.test_numbers}
+    disc_path, _ = ensure_discussion(run.folder, plan, tests, observations, run.source)
+    discussion = parse_discussion(disc_path, run.test_numbers)
+    context, jobs = build_context(run, discussion)
+    css = stylesheets(env)
+
+    if keep_html:
+        base = out_pdf.parent
+        assets = base / f"{out_pdf.stem}_files"
+        if assets.exists():
+            shutil.rmtree(assets)
+        cleanup = None
+    else:
+        cleanup = tempfile.mkdtemp(prefix="campaign-report-")
+        base = Path(cleanup)
+        assets = base / f"{out_pdf.stem}_files"
+    try:
+        assign_files(jobs, assets)
+        html = render_with_contents(env, "report.html.j2", context)  # template errors first
+        make_figures(jobs, assets, progress)
+        html_path = None
+        if keep_html:
+            html_path = out_pdf.with_suffix(".html")
+            html_path.write_text(_with_styles(html, css), encoding="utf-8")
+        fetcher = LocalFetcher([run.folder, assets, *dirs])
+        pages = write_pdf(html, base, out_pdf, css, None, fetcher)
+    finally:
+        if cleanup:
+            shutil.rmtree(cleanup, ignore_errors=True)
+    return ReportOutput(out_pdf, html_path, disc_path, pages, len(jobs),
+                        time.perf_counter() - t0)
+
+
+def _with_styles(html: str, css: list[tuple[str, str]]) -> str:
+    """The HTML with its stylesheets inlined (the kept HTML reads alone in a browser)."""
+    from markupsafe import escape
+
+    style = "\n".join(f"<style>/* {escape(folder)} */\n{text}\n</style>" for text, folder in css)
+    return html.replace("</head>", style + "\n</head>", 1)

@@ -1,0 +1,149 @@
+"""The report of a run, read back from the PDF: chapters, contents, pages, figures, results."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from campaign.plan import load_plan
+from campaign.report import ReportError, fmt_value, render_report
+
+CHAPTERS = ["Introduction", "Validating models", "Preparation before tests",
+            "Hydraulic turbine model", "Speed governor model", "Tests", "Recommendations",
+            "Conclusion"]
+
+# the figures the methodology shows for each kind of test (our own count, independent of
+# the report's code), and Figures 1-7 of the model chapters
+PER_KIND = {"frequency_step": 3, "frequency_ramp": 3, "gate_ramp": 1, "frequency_sweep": 2,
+            "sinus": 3, "load_step": 6}
+MODEL_FIGURES = 7
+
+
+def norm(text: str) -> str:
+    return " ".join(text.split())
+
+
+def expected_figures(plan) -> int:
+    return MODEL_FIGURES + sum(PER_KIND[t.disturbance.kind] + (2 if t.pss else 0)
+                               for t in plan.tests)
+
+
+def contents_pages(pages):
+    """Indices of the pages with leader dots (the table of contents, list of figures)."""
+    return [i for i, p in enumerate(pages) if ". . . . . ." in p]
+
+
+def test_every_chapter_and_test_section_is_there(trimmed_report):
+    pages = [norm(p) for p in trimmed_report["pages"]]
+    body = " ".join(p for i, p in enumerate(pages) if i not in contents_pages(pages))
+    plan = load_plan(trimmed_report["run"] / "plan.yaml")
+    for n, title in enumerate(CHAPTERS, start=1):
+        assert f"{n} {title}" in body, title
+    tests_chapter = CHAPTERS.index("Tests") + 1
+    for k, t in enumerate(plan.tests, start=1):
+        assert f"{tests_chapter}.{k} Test #{t.number}: {t.title}" in body
+        for sub in ("Description", "Initial conditions", "Anticipated results",
+                    "Actual results", "Discussion"):
+            assert sub in body
+
+
+def test_contents_page_numbers_are_where_the_sections_start(trimmed_report):
+    pages = [norm(p) for p in trimmed_report["pages"]]
+    toc_pages = contents_pages(pages)
+    toc = " ".join(pages[i] for i in toc_pages)
+    toc = toc.split("Table of illustrations")[0]
+    entries = re.findall(r"(\d+(?:\.\d+)?) (.+?) (?:\. ){3,}\.? ?(\d+)", toc)
+    assert len(entries) >= len(CHAPTERS) + 8
+    first_body = max(toc_pages) + 1
+    for number, title, page in entries:
+        heading = f"{number} {title.strip()}"
+        found = [i + 1 for i in range(first_body, len(pages)) if heading in pages[i]]
+        assert found, heading
+        assert found[0] == int(page), (heading, found[0], page)
+
+
+def test_page_n_of_m_on_every_page(trimmed_report):
+    pages = trimmed_report["pages"]
+    assert trimmed_report["out"].pages == len(pages)
+    for i, text in enumerate(pages, start=1):
+        assert f"Page {i} of {len(pages)}" in text
+
+
+def test_figure_count_is_what_the_run_implies(trimmed_report):
+    pages = trimmed_report["pages"]
+    plan = load_plan(trimmed_report["run"] / "plan.yaml")
+    want = expected_figures(plan)
+    assert trimmed_report["out"].figures == want
+    body = [p for i, p in enumerate(pages) if i not in contents_pages([norm(x) for x in pages])]
+    numbers = {int(n) for p in body for n in re.findall(r"^Figure (\d+): ", p, re.M)}
+    assert numbers == set(range(1, want + 1))
+    # every caption is numbered and listed in the table of illustrations
+    lof = " ".join(norm(pages[i]) for i in contents_pages([norm(x) for x in pages]))
+    assert f"Figure {want}: " in lof and f"Figure {want + 1}: " not in lof
+    # the progress callback saw every figure
+    assert trimmed_report["progress"][-1] == (want, want)
+
+
+def test_actual_results_tables_carry_the_numbers_of_results_json(trimmed_report):
+    text = norm(" ".join(trimmed_report["pages"]))
+    results = json.loads((trimmed_report["run"] / "results.json").read_text())
+    checked = 0
+    for number, res in results["tests"].items():
+        for e in res["expectations"]:
+            if e["actual"] is not None:
+                assert fmt_value(e["actual"]) in text, (number, e["metric"])
+                checked += 1
+        wh = (res["figures"].get("water_hammer") or {}).get("TU_pelec")
+        if wh and wh["depth_pu"]:
+            assert fmt_value(wh["depth_pu"]) in text
+        for sig, step in (res["figures"].get("step") or {}).items():
+            if sig in ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec"):
+                assert fmt_value(step["change"]) in text, (number, sig)
+    assert checked >= 5
+    assert "pass" in text
+
+
+def test_a_preparation_item_is_flagged(trimmed_report):
+    text = norm(" ".join(trimmed_report["pages"]))
+    assert re.search(r"⚑ Source of the frequency/ ?speed signal to confirm on site", text)
+    assert "items are flagged" in text
+
+
+def test_the_discussion_stub_is_written_with_prompts_and_observations(trimmed_report):
+    disc = trimmed_report["out"].discussion
+    text = disc.read_text()
+    plan = load_plan(trimmed_report["run"] / "plan.yaml")
+    for t in plan.tests:
+        assert f"## Test #{t.number}: {t.title}" in text
+    assert "## Recommendations" in text and "## Conclusion" in text
+    assert "Observe the water hammer effect" in text
+    results = json.loads((trimmed_report["run"] / "results.json").read_text())
+    assert results["tests"]["1"]["observations"][0] in text
+    # the stub's text is in the report
+    assert "water hammer" in norm(" ".join(trimmed_report["pages"]))
+
+
+def test_kept_html_and_figures_are_vector(trimmed_report):
+    out = trimmed_report["out"]
+    assert out.html is not None and out.html.exists()
+    html = out.html.read_text()
+    srcs = re.findall(r'<img src="([^"]+)"', html)
+    assert len(srcs) == out.figures
+    for src in srcs:
+        assert src.endswith(".svg")
+        assert (out.html.parent / src).read_text().lstrip().startswith("<?xml")
+
+
+def test_missing_run_folder(tmp_path):
+    with pytest.raises(ReportError, match="no such run folder"):
+        render_report(tmp_path / "nope")
+    with pytest.raises(ReportError, match=r"not a run folder \(no manifest.json"):
+        render_report(tmp_path)
+
+
+def test_invalid_results(tiny_run):
+    (tiny_run / "results.json").write_text("{not json")
+    with pytest.raises(ReportError, match=r"results.json:1: not valid JSON"):
+        render_report(tiny_run)
