@@ -766,6 +766,79 @@ def _equations(plan) -> dict:
 # ----------------------------------------------------------------------- the context
 
 
+VALIDATION_SIGNALS = (("freq_dev", "frequency deviation", FREQ_LABEL),
+                      ("gate", "gate servomotor stroke", STROKE_LABEL),
+                      ("TU_pelec", "electric power TU_pelec", POWER_LABEL))
+
+
+def _validation(b: _Builder, run) -> dict | None:
+    """The validation chapter: validation.json's tables and the overlays of each test
+    (measured, plan's model, extended model, classical model) like Figures 18-20."""
+    v = run.validation
+    if v is None:
+        return None
+    import pandas as pd
+
+    fmt = fmt_value
+    causes = []
+    for c in v.get("causes", []):
+        params = [(k, fmt(val), fmt((c.get("uncertainty") or {}).get(k)))
+                  for k, val in (c.get("parameters") or {}).items()]
+        causes.append({"name": c["name"], "params": params, "evidence": c.get("evidence", "")})
+    nrmse = []
+    for n, sigs in (v.get("nrmse") or {}).items():
+        for sig, e in sigs.items():
+            nrmse.append((f"#{n}", SIGNAL_TEXT.get(sig, sig), fmt_fixed(100 * e["baseline"], 2),
+                          fmt_fixed(100 * e["extended"], 2),
+                          fmt_fixed(100 * (e["baseline"] - e["extended"]), 2)))
+    ranking = [(str(r["round"]), r["name"], fmt_fixed(r["delta_bic"], 0),
+                fmt_fixed(100 * r["residual_share_removed"], 0), r["cross_validation"],
+                "yes" if r["kept"] else "",
+                ", ".join(f"{k} = {fmt(x)}" for k, x in (r.get("parameters") or {}).items()))
+               for r in v.get("ranking", [])]
+    cal = v.get("calibration") or {}
+    calibration = [(k, fmt((cal.get("plan") or {}).get(k)), fmt(val),
+                    fmt((cal.get("uncertainty") or {}).get(k)))
+                   for k, val in (cal.get("fitted") or {}).items()]
+    figures = []
+    for n in v.get("tests", []):
+        path = run.folder / "validation" / f"{n}.csv"
+        if not path.is_file():
+            continue
+        table = pd.read_csv(path)
+        t = table["time_s"].to_numpy()
+        test = run.plan.test(int(n))
+        for sig, what, ylabel in VALIDATION_SIGNALS:
+            if f"{sig}_measured_pu" not in table or (sig == "freq_dev" and test.mode != "closed_loop"):
+                continue
+            series = []
+            for label, key, color, dash, width in (
+                    ("Test", "measured", COLORS["test"], "-", 1.3),
+                    ("Plan's model", "plan", COLORS["model"], "--", None),
+                    ("Extended model", "extended", COLORS["second"], "-.", None),
+                    ("Classical model", "classical", COLORS["classical"], ":", None)):
+                col = f"{sig}_{key}_pu"
+                if col in table and not (key == "extended" and not v.get("causes")):
+                    series.append(_s(label, t, table[col].to_numpy(), color, dash, width))
+            figures.append(b.add(
+                f"fig-val-t{n}-{sig.lower()}",
+                f"Test #{n}. Test and simulations: {what}",
+                F.time_plot, series, ylabel, start_s=test.start_s,
+                window=_window(test, run.result(int(n)), float(t[-1]))))
+    return {
+        "verdict": v.get("verdict"),
+        "findings": v.get("findings", []),
+        "warnings": v.get("warnings", []),
+        "tests": v.get("tests", []),
+        "causes": causes,
+        "nrmse": nrmse,
+        "nrmse_definition": v.get("nrmse_definition", ""),
+        "ranking": ranking,
+        "calibration": calibration,
+        "figures": figures,
+    }
+
+
 def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
     """The templates' context and the figures to make, from a run folder."""
     plan = run.plan
@@ -844,7 +917,7 @@ def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
             if discussion.conclusion.strip() else None,
             "file": discussion.path.name,
         },
-        "validation": run.validation,
+        "validation": _validation(b, run),
         "figures": b.jobs,
     }
     return context, b.jobs

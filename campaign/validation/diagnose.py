@@ -38,8 +38,10 @@ from .fit import (
 
 BIC_MARGIN = 10.0
 MIN_EXCESS_SHARE = 0.5
-NOISE_RATIO_ADEQUATE = 2.0
-"""The model is adequate when its cost is within this factor of the noise floor."""
+NOISE_RATIO_ADEQUATE = 1.15
+"""The residual is what the noise explains when its cost is within this factor of the noise
+floor (the floor's own estimate, from a few seconds before each disturbance, is good to a
+few per cent; thousands of samples make a larger excess significant)."""
 
 
 @dataclass
