@@ -800,18 +800,20 @@ class SteadyState(_Model):
 class Plan(_Model):
     """A whole test campaign."""
 
-    campaign: CampaignInfo
-    unit: Unit
-    governor: Governor
-    servo: Servo
-    island: Island = Field(default_factory=Island)
-    grid: Grid = Field(default_factory=Grid)
-    pss: Pss | None = None
-    bench: Bench = Field(default_factory=Bench)
-    simulation: Simulation = Field(default_factory=Simulation)
-    extensions: Extensions = Field(default_factory=Extensions)
-    steady_state: SteadyState = Field(default_factory=SteadyState)
-    tests: list[Test] = Field(min_length=1)
+    campaign: CampaignInfo = Field(description="Title, plant, unit, engineer and test days.")
+    unit: Unit = Field(description="Preparation data of the turbine model (section 3).")
+    governor: Governor = Field(description="PID speed governor settings (Figure 5).")
+    servo: Servo = Field(description="Gate servomotor chain (Figures 6-7).")
+    island: Island = Field(default_factory=Island, description="Closed-loop island emulation.")
+    grid: Grid = Field(default_factory=Grid, description="The grid the unit swings against.")
+    pss: Pss | None = Field(None, description="PSS emulation (Figure 21, Table 2).")
+    bench: Bench = Field(default_factory=Bench, description="The bench's power estimates.")
+    simulation: Simulation = Field(default_factory=Simulation, description="Numerical settings.")
+    extensions: Extensions = Field(default_factory=Extensions,
+                                   description="Model extensions, all off by default.")
+    steady_state: SteadyState = Field(default_factory=SteadyState,
+                                      description="Steady-state monitoring points (section 6.2).")
+    tests: list[Test] = Field(min_length=1, description="The numbered tests (section 6).")
 
     @model_validator(mode="after")
     def _check(self) -> Plan:
