@@ -308,8 +308,11 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
                         for n in (skipped or [])],
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, default=str) + "\n")
+        from .analysis.characteristics import characteristics_summary
+
         results = {"source": source,
-                   "tests": {str(n): a.to_dict() for n, a in analyses.items()}}
+                   "tests": {str(n): a.to_dict() for n, a in analyses.items()},
+                   "characteristics": characteristics_summary(plan)}
         (tmp / "results.json").write_text(json.dumps(results, indent=1) + "\n")
         if folder.exists():
             raise RunError(f"{folder}: appeared while the run was written; not overwritten")

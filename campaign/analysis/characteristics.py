@@ -72,3 +72,48 @@ def classical_power_of_flow_pu(flow_pu, no_load_flow_pu):
 def classical_power_of_stroke_pu(stroke_pu, no_load_flow_pu):
     """Classical turbine against stroke: p = At (G - q_nl) at rated head."""
     return classical_power_of_flow_pu(classical_flow_pu(stroke_pu), no_load_flow_pu)
+
+
+def characteristics_summary(plan) -> dict:
+    """Equations 8-10 refitted on the plan's steady-state points, beside the plan's curves
+    and the classical theory (per unit, rated head).
+
+    The points are the rows of a Table-1-style table when the plan gives one, otherwise the
+    plan's curves at the steady-state monitoring strokes (``steady_state.strokes_pct``).
+    """
+    from ..model.turbine import characteristics_from_plan
+
+    u = plan.unit
+    ch = characteristics_from_plan(u)
+    table = u.characteristics.table
+    if table is not None:
+        g = (u.stroke_pu(table.stroke_mm) if table.stroke_mm is not None
+             else np.asarray(table.stroke_pct) / 100.0)
+        q = np.asarray(table.flow_m3s) / u.rated_flow_m3s
+        p = np.asarray(table.power_mw) / u.rated_turbine_power_mw
+        source = "table"
+    else:
+        g = np.asarray(plan.steady_state.strokes_pct, dtype=float) / 100.0
+        q = ch.flow_of_stroke(g)
+        p = ch.power_at_rated_head_pu(g)
+        source = "steady_state.strokes_pct on the plan's polynomials"
+    out = {"source": source, "stroke_pu": g.tolist(), "flow_pu": np.asarray(q).tolist(),
+           "power_pu": np.asarray(p).tolist()}
+    if g.size < 4:
+        out["fits"] = None
+        out["note"] = "fewer than 4 points: no third-order fit"
+        return out
+    fits = fit_characteristics(g, q, p)
+    qnl = ch.no_load_flow_pu()
+    out["fits"] = {
+        name: {"coefficients": f.coefficients.tolist(), "rms_residual": f.rms_residual,
+               "residuals": f.residuals.tolist()}
+        for name, f in (("flow_vs_stroke", fits.flow_vs_stroke),
+                        ("power_vs_flow", fits.power_vs_flow),
+                        ("power_vs_stroke", fits.power_vs_stroke))
+    }
+    out["plan"] = {"flow_pu": ch.flow_of_stroke(g).tolist(),
+                   "power_pu": np.asarray(ch.power_at_rated_head_pu(g)).tolist()}
+    out["classical"] = {"no_load_flow_pu": qnl, "flow_pu": classical_flow_pu(g).tolist(),
+                        "power_pu": classical_power_of_stroke_pu(g, qnl).tolist()}
+    return out

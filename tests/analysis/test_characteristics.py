@@ -23,3 +23,13 @@ def test_the_fit_on_points_of_equations_8_to_10_returns_their_coefficients():
 def test_too_few_points():
     with pytest.raises(ValueError, match="needs at least 4 points"):
         fit_polynomial([0, 1, 2], [0, 1, 2])
+
+
+def test_summary_of_the_example_refits_equations_8_and_10(example_plan):
+    from campaign.analysis.characteristics import characteristics_summary
+
+    s = characteristics_summary(example_plan)
+    assert s["source"].startswith("steady_state")
+    assert_allclose(s["fits"]["flow_vs_stroke"]["coefficients"], EQ8, atol=1e-9)
+    assert_allclose(s["fits"]["power_vs_stroke"]["coefficients"], EQ10, atol=1e-9)
+    assert s["classical"]["no_load_flow_pu"] == pytest.approx(0.094, abs=0.002)
