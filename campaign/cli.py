@@ -207,32 +207,13 @@ def run_cmd(
     _render_run(summary, as_json)
 
 
-def _fmt(x, digits=4):
-    if x is None:
-        return "-"
-    if isinstance(x, float):
-        return f"{x:.{digits}g}"
-    return str(x)
-
-
-def _expected(e: dict) -> str:
-    if e.get("expected") is not None:
-        return f"{_fmt(e['expected'])} +/- {_fmt(e['tolerance'])}"
-    lo, hi = e.get("min"), e.get("max")
-    if lo is not None and hi is not None:
-        return f"{_fmt(lo)} .. {_fmt(hi)}"
-    if lo is not None:
-        return f">= {_fmt(lo)}"
-    if hi is not None:
-        return f"<= {_fmt(hi)}"
-    return "-"
-
-
 VERDICT_STYLE = {"pass": "green", "fail": "bold red", "not computed": "yellow",
                  "not judged": "dim"}
 
 
 def _render_run(summary, as_json: bool) -> None:
+    from .report.formatting import fmt_expected, fmt_value
+
     results = {n: a.to_dict() for n, a in summary.analyses.items()}
     if as_json:
         typer.echo(json.dumps({"folder": str(summary.folder), "tests": results,
@@ -248,8 +229,8 @@ def _render_run(summary, as_json: bool) -> None:
             counts[e["verdict"]] = counts.get(e["verdict"], 0) + 1
             metric = "" if e.get("metric") is None else f"{e['metric']}({e.get('signal') or ''})"
             style = VERDICT_STYLE.get(e["verdict"], "")
-            table.add_row(str(number), escape(e.get("text") or ""), metric, _expected(e),
-                          _fmt(e.get("actual")), f"[{style}]{e['verdict']}[/]")
+            table.add_row(str(number), escape(e.get("text") or ""), metric, fmt_expected(e),
+                          fmt_value(e.get("actual")), f"[{style}]{e['verdict']}[/]")
     console.print(table)
     tally = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
     console.print(f"{len(results)} tests, {tally}")

@@ -60,11 +60,7 @@ def _versions() -> dict[str, str]:
 
 def write_trace(trace, path: Path) -> None:
     """Write a test's trace as CSV: ``time_s`` and each signal with its unit suffix."""
-    import pandas as pd
-
-    data = {"time_s": trace.time_s}
-    data.update({f"{k}_pu": v for k, v in trace.signals.items()})
-    pd.DataFrame(data).to_csv(path, index=False, float_format="%.7g")
+    trace.to_pandas().to_csv(path, index=False, float_format="%.7g")
 
 
 def read_signal_file(plan_dir: Path, test) -> tuple:
