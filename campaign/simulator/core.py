@@ -364,6 +364,7 @@ def simulate(
     signal: tuple[np.ndarray, np.ndarray] | None = None,
     turbine_model: str | None = None,
     duration_s: float | None = None,
+    gate_prescribed: bool = False,
 ) -> SimulationResult:
     """Simulate one test of a plan.
 
@@ -381,6 +382,9 @@ def simulate(
         Override of ``plan.simulation.turbine_model`` (the classical models).
     duration_s : float, optional
         Record length [s]; the test's if absent.
+    gate_prescribed : bool
+        With ``signal``, the signal is the stroke's change itself [pu] (a recorded gate
+        movement): the servomotor chain is bypassed and the water and the turbine follow it.
 
     Returns
     -------
@@ -397,6 +401,11 @@ def simulate(
     setup = build_setup(plan, test, turbine_model)
     p = setup.p.copy()
     dpar, samples = _disturbance(plan, test, signal, p)
+    if gate_prescribed:
+        if signal is None or test.mode != "open_loop":
+            raise SimulationError(f"test #{test.number}: a prescribed stroke needs an open-loop "
+                                  "test and its recorded gate signal")
+        p[P.MODE] = 3
     out = np.empty((n_out, N_OUT))
     info = np.zeros(3)
     run_kernel(p, setup.bands, *setup.curves, dpar, samples, n_steps, n_sub, out, info)

@@ -84,7 +84,8 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
     deviation].
     """
     dt = p[I_DT]
-    mode = int(p[I_MODE])  # 0 open loop (frequency injected), 1 gate control, 2 closed loop
+    # 0 open loop (frequency injected), 1 gate control, 2 closed loop, 3 prescribed stroke
+    mode = int(p[I_MODE])
     island_mode = int(p[I_EMULATION]) == 1
     turbine = int(p[I_TURBINE])  # 0 characteristic, 1 ieee, 2 linear
     kp = p[I_KP]
@@ -323,15 +324,19 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
         ft2 = lag_step(ft2, ft, a_fl)
 
         # servomotor chain
-        u_servo = g0 + dval if mode == 1 else u_prev
-        u_servo = delay_line(buf, widx, u_servo, dead_steps)
-        widx += 1
-        if widx == buf.shape[0]:
-            widx = 0
-        valve = lag_step(valve, kv * (u_servo - gate), a_tv)
-        speed = ppoly_eval(v_breaks, v_coefs, valve) if valve_table else valve
-        gate_new = rate_limit(gate + speed * dt, gate, open_rate, close_rate, dt)
-        gate = saturation(gate_new, gmin, gmax)
+        if mode == 3:
+            # the stroke is prescribed (a recorded gate movement replayed): no servo
+            gate = saturation(g0 + disturbance_pu(dkind, dpar, tau + dt, samples), gmin, gmax)
+        else:
+            u_servo = g0 + dval if mode == 1 else u_prev
+            u_servo = delay_line(buf, widx, u_servo, dead_steps)
+            widx += 1
+            if widx == buf.shape[0]:
+                widx = 0
+            valve = lag_step(valve, kv * (u_servo - gate), a_tv)
+            speed = ppoly_eval(v_breaks, v_coefs, valve) if valve_table else valve
+            gate_new = rate_limit(gate + speed * dt, gate, open_rate, close_rate, dt)
+            gate = saturation(gate_new, gmin, gmax)
         if blw > 0.0:
             gate_h = backlash(gate, gate_h, blw)
         else:

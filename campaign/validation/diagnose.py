@@ -38,6 +38,8 @@ from .fit import (
 
 BIC_MARGIN = 10.0
 MIN_EXCESS_SHARE = 0.5
+CV_TIE = 1e-3
+"""A held-out test whose cost changes by less than this fraction is not counted."""
 NOISE_RATIO_ADEQUATE = 1.15
 """The residual is what the noise explains when its cost is within this factor of the noise
 floor (the floor's own estimate, from a few seconds before each disturbance, is good to a
@@ -149,9 +151,17 @@ def diagnose(
             h = hyp.BY_NAME[best.name]
             selected[best.name] = best.values
             uncertainty[best.name] = best.uncertainty
-            current = h.apply(current, best.values)
-            cost, bic = best.cost, best.bic
             k_total += len(h.parameters)
+            cost, bic = best.cost, best.bic
+            if len(selected) > 1:
+                # the causes found so far, refitted together: the first one's values were
+                # fitted without the second and took some of its effect
+                selected, joint_unc, cost = _refit(ds, plan, selected)
+                for name, unc in joint_unc.items():
+                    uncertainty[name] = {k: max(v, uncertainty[name].get(k, 0.0))
+                                         if np.isfinite(v) else v for k, v in unc.items()}
+                bic = _bic(cost, n_eff, k_total)
+            current = hyp.apply_all(plan, selected)
             remaining = [r for r in remaining if r.name != best.name]
             total = done + len(remaining)
     finally:
@@ -173,6 +183,25 @@ def diagnose(
     return Diagnosis(verdict, selected, uncertainty, trials, nrmse_table(base_res),
                      nrmse_table(ext_res), base_cost, float(stack(ext_res) @ stack(ext_res)),
                      floor, current, warnings)
+
+
+def _refit(ds, plan, selected: dict) -> tuple[dict, dict, float]:
+    """Fit the parameters of every selected cause together, from their values."""
+    keys = [(name, p) for name in selected for p in hyp.BY_NAME[name].parameters]
+    labels = [f"{name}.{p.name}" for name, p in keys]
+
+    def build(values):
+        fitted = {name: {p.name: values[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
+                  for name in selected}
+        return hyp.apply_all(plan, fitted)
+
+    fit = fit_parameters(ds, build, labels, [p.lower for _, p in keys], [p.upper for _, p in keys],
+                         [selected[name][p.name] for name, p in keys], max_iterations=10)
+    values = {name: {p.name: fit.values[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
+              for name in selected}
+    unc = {name: {p.name: fit.uncertainty[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
+           for name in selected}
+    return values, unc, fit.cost
 
 
 def _pool(workers: int):
@@ -203,24 +232,41 @@ def _try(ds, current, h, rnd, cost, bic, k_total, n_eff, floor) -> Trial:
     new_bic = _bic(fit.cost, n_eff, k)
     share = (cost - fit.cost) / max(cost - floor, 1e-300)
     wins, n_cv = 0, 0
+    uncertainty = dict(fit.uncertainty)
     if len(ds.tests) > 1 and new_bic < bic - BIC_MARGIN and fit.jacobian is not None:
         # leave one test out: the Gauss-Newton step from the fit without that test's rows,
-        # then the held-out test simulated with the parameters it gives
+        # then the held-out test simulated with the parameters it gives. A test the
+        # hypothesis does not change (a closing rate in a test that only opens) says nothing
+        # either way and is not counted.
         rows = ds.rows()
+        folds = []
         for held in ds.tests:
             train = np.ones(fit.residual.size, dtype=bool)
             train[rows[held]] = False
             step, *_ = np.linalg.lstsq(fit.jacobian[train], -fit.residual[train], rcond=None)
             x = np.clip(fit.x + step, 0.0, 1.0)
-            values = dict(zip(names, lower + (upper - lower) * x, strict=True))
+            folds.append(lower + (upper - lower) * x)
+            values = dict(zip(names, folds[-1], strict=True))
             before = stack(residuals(ds, current, [held]))
             try:
                 after = stack(residuals(ds, build(values), [held]))
             except Exception:  # an unstable set-up found by the step counts as a loss
                 after = before + 1.0
+            b2, a2 = float(before @ before), float(after @ after)
+            if abs(a2 - b2) <= CV_TIE * b2:
+                continue
             n_cv += 1
-            wins += int(after @ after < before @ before)
+            wins += int(a2 < b2)
+        # the spread of the leave-one-out estimates (jackknife) measures what differs from
+        # test to test, which the Jacobian's noise-only uncertainty does not see
+        folds = np.array(folds)
+        n = folds.shape[0]
+        jack = np.sqrt((n - 1) / n * np.sum((folds - folds.mean(axis=0)) ** 2, axis=0))
+        for i, name in enumerate(names):
+            u = uncertainty.get(name)
+            if u is not None and np.isfinite(u):
+                uncertainty[name] = float(max(u, jack[i]))
     cv_ok = len(ds.tests) < 2 or (n_cv > 0 and wins > n_cv / 2)
     kept = bool(new_bic < bic - BIC_MARGIN and cv_ok and share >= MIN_EXCESS_SHARE)
-    return Trial(h.name, rnd, fit.values, fit.uncertainty, fit.cost, new_bic, new_bic - bic,
+    return Trial(h.name, rnd, fit.values, uncertainty, fit.cost, new_bic, new_bic - bic,
                  float(share), wins, n_cv, kept, fit.warnings)

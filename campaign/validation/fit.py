@@ -77,6 +77,10 @@ class Dataset:
 
 
 def signals_of(test, trace) -> list[str]:
+    """The signals compared for a test: its recorded ones of :data:`COMPARED`, the island's
+    frequency in closed loop; a gate-control ramp (stroke replayed) compares the power only."""
+    if test.disturbance.kind == "gate_ramp":
+        return [s for s in ("TU_pelec",) if s in trace.signals]
     sigs = [s for s in COMPARED if s in trace.signals]
     if test.mode == "closed_loop" and "freq_dev" in trace.signals:
         sigs.append("freq_dev")

@@ -16,13 +16,14 @@ from ..simulator import SimulationResult, simulate
 REPLAYED = {"open_loop": "freq_dev", "closed_loop": "Sim_pelec"}
 
 
-def replay_test(plan: Plan, test: Test, trace) -> tuple[Test, tuple | None]:
+def replay_test(plan: Plan, test: Test, trace) -> tuple[Test, tuple | None, bool]:
     """The test as it happened: its measured initial power and its recorded disturbance.
 
-    Returns the test to simulate and the injected signal ``(time from the disturbance [s],
-    values [pu])``, or None when the nominal disturbance has to do (a gate-control ramp,
-    whose set point is not recorded; a PSS test, whose recorded load carries the PSS's
-    modulation; a signal not recorded).
+    Returns the test to simulate, the injected signal ``(time from the disturbance [s],
+    values [pu])`` or None when the nominal disturbance has to do (a PSS test, whose recorded
+    load carries the PSS's modulation; a signal not recorded), and whether the signal is
+    the stroke itself: a gate-control ramp's set point is not recorded, so its recorded
+    stroke drives the water and the turbine (the servomotor is not part of that test).
     """
     t = np.asarray(trace.time_s)
     s = trace.signals
@@ -34,17 +35,20 @@ def replay_test(plan: Plan, test: Test, trace) -> tuple[Test, tuple | None]:
     replayed = test.model_copy(update={"operating_point": new_op})
     kind = test.disturbance.kind
     signal = None
+    if test.mode == "open_loop" and kind == "gate_ramp" and "gate" in s:
+        pre = levels(t, s["gate"], test.start_s).initial
+        return replayed, (t - test.start_s, s["gate"] - pre), True
     if test.mode == "open_loop" and kind != "gate_ramp" and "freq_dev" in s:
         pre = levels(t, s["freq_dev"], test.start_s).initial
         signal = (t - test.start_s, s["freq_dev"] - pre)
     elif test.mode == "closed_loop" and not test.pss and "Sim_pelec" in s:
         pre = levels(t, s["Sim_pelec"], test.start_s).initial
         signal = (t - test.start_s, s["Sim_pelec"] - pre)
-    return replayed, signal
+    return replayed, signal, False
 
 
 def replay(plan: Plan, test: Test, trace, turbine_model: str | None = None) -> SimulationResult:
     """Simulate a bench test on ``plan`` under its recorded conditions (see module)."""
-    replayed, signal = replay_test(plan, test, trace)
+    replayed, signal, gate = replay_test(plan, test, trace)
     return simulate(plan, replayed, signal=signal, turbine_model=turbine_model,
-                    duration_s=float(trace.time_s[-1]))
+                    duration_s=float(trace.time_s[-1]), gate_prescribed=gate)
