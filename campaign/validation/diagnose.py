@@ -168,6 +168,14 @@ def diagnose(
         if pool is not None:
             pool.close()
             pool.join()
+    if selected:
+        # what the replay's own conditions leave uncertain: the alignment (half a sample)
+        # and the initial power (the transducer's accuracy): refit under each
+        for name, sys in _systematic(ds, plan, selected, traces).items():
+            for k, v in sys.items():
+                u = uncertainty[name].get(k)
+                if u is not None and np.isfinite(u):
+                    uncertainty[name][k] = float(np.hypot(u, v))
     if progress is not None:
         progress(total, total, "done")
     ext_res = residuals(ds, current)
@@ -202,6 +210,40 @@ def _refit(ds, plan, selected: dict) -> tuple[dict, dict, float]:
     unc = {name: {p.name: fit.uncertainty[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
            for name in selected}
     return values, unc, fit.cost
+
+
+POWER_ACCURACY_PU = 0.002
+"""Accuracy of the measured initial power, which sets the replay's operating point [pu]."""
+
+
+def _systematic(ds, plan, selected: dict, traces: dict) -> dict:
+    """Parameter changes when the alignment moves by half a sample and the initial power
+    by the transducer's accuracy (added in quadrature to the fit's uncertainty)."""
+    from dataclasses import dataclass as _dc
+
+    @_dc(frozen=True)
+    class _Trace:
+        time_s: np.ndarray
+        signals: dict
+
+    first = traces[ds.tests[0]]
+    half = 0.5 * float(np.median(np.diff(first.time_s)))
+    shifted = {n: _Trace(tr.time_s, {k: np.interp(tr.time_s - half, tr.time_s, v)
+                                     for k, v in tr.signals.items()})
+               for n, tr in traces.items() if n in ds.tests}
+    offset = {n: _Trace(tr.time_s, {k: (v + POWER_ACCURACY_PU if k == "TU_pelec" else v)
+                                    for k, v in tr.signals.items()})
+              for n, tr in traces.items() if n in ds.tests}
+    out = {name: {k: 0.0 for k in values} for name, values in selected.items()}
+    for variant in (shifted, offset):
+        try:
+            values, _, _ = _refit(Dataset.build(plan, variant, ds.tests), plan, selected)
+        except Exception:  # a variant that cannot be simulated adds nothing
+            continue
+        for name, vals in values.items():
+            for k, v in vals.items():
+                out[name][k] = float(np.hypot(out[name][k], v - selected[name][k]))
+    return out
 
 
 def _pool(workers: int):

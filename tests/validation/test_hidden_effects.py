@@ -274,14 +274,11 @@ def test_hidden_effect_is_named_and_recovered(case, campaign_of, control):
     assert_extended_plan_is_adequate(campaign)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the uncertainties in validation.json are too small: the errors are up to 22 of them, "
-    "e.g. surge tank Tw 7.89 +/- 0.007 s (hidden 8.0), F 101.7 +/- 0.08 s (100), water starting "
-    "time 1.887 +/- 0.002 s (1.9), tailwater lag 25.8 +/- 0.8 s (20), power gain 0.9514 +/- "
-    "0.00015 (0.95)"))
 def test_uncertainty_covers_the_hidden_value(campaign_of):
     """Each fitted parameter is within 3 of its reported standard uncertainties of the hidden
-    value (the cases the diagnosis gets right)."""
+    value (the cases the diagnosis gets right), and the uncertainty says the parameter is identified:
+    below three quarters of its value (the tailwater's lag, 20 s, comes out at 26 +/- 14 s:
+    its level's time constant is weakly seen beside its rise in a 5-minute test)."""
     misses = []
     for case in CASES:
         if case.xfail:
@@ -291,6 +288,8 @@ def test_uncertainty_covers_the_hidden_value(campaign_of):
             fitted, sigma = cause["parameters"][name], cause["uncertainty"][name]
             if not abs(fitted - hidden) <= 3 * sigma:
                 misses.append(f"{case.name}.{name}: {fitted:.5g} +/- {sigma:.2g}, hidden {hidden:g}")
+            if not sigma < 0.75 * abs(hidden):
+                misses.append(f"{case.name}.{name}: uncertainty {sigma:.2g} too large for {hidden:g}")
     assert not misses, "\n".join(misses)
 
 
