@@ -750,6 +750,10 @@ class Test(_Model):
     recording: Recording | None = None
     day: int | None = Field(None, ge=1, description="Test day; planned in order if absent.")
     setup_min: NonNegativeFloat = Field(15.0, description="Set-up time before the test [min].")
+    filter_order: int = Field(5, ge=1, le=10, description="Order of the Butterworth low-pass "
+                              "of the figures and slow comparisons (the methodology's 5).")
+    filter_cutoff_hz: PositiveFloat = Field(0.5, description="Cut-off of that filter [Hz] "
+                                            "(the methodology's 0.5 Hz).")
 
     @model_validator(mode="after")
     def _check(self) -> Test:

@@ -309,10 +309,12 @@ def _test_figures(b: _Builder, test, res, trace, numbers) -> list[FigureJob]:
                 fs = trace.fs_hz
                 from ..analysis.filters import butterworth_lowpass
 
-                meas = butterworth_lowpass(s["TU_pelec"], fs)
-                est = butterworth_lowpass(est, fs)
+                order, cutoff = test.filter_order, test.filter_cutoff_hz
+                meas = butterworth_lowpass(s["TU_pelec"], fs, cutoff, order)
+                est = butterworth_lowpass(est, fs, cutoff, order)
                 caption = (f"Test #{n}. Measured electric and estimated mechanical power from "
-                           "the polynomial; filtered signals (Butterworth, 5th order, 0.5 Hz)")
+                           f"the polynomial; filtered signals (Butterworth, order {order}, "
+                           f"{cutoff:g} Hz)")
                 labels = ("TU_pelec, filtered", "P(G) of the gate (Equation 10), filtered")
             else:
                 meas = s["TU_pelec"]
@@ -796,6 +798,26 @@ def _validation(b: _Builder, run) -> dict | None:
                 "yes" if r["kept"] else "",
                 ", ".join(f"{k} = {fmt(x)}" for k, x in (r.get("parameters") or {}).items()))
                for r in v.get("ranking", [])]
+    side = []
+    picks = (
+        ("gate dead time [s]", lambda f: (f.get("step") or {}).get("gate", {}).get("dead_time_s")),
+        ("gate delay after the PID output [s]", lambda f: f.get("gate_delay_after_pid_s")),
+        ("TU_pelec steady change [pu]", lambda f: (f.get("step") or {}).get("TU_pelec", {}).get("change")),
+        ("water hammer depth [pu]", lambda f: (f.get("water_hammer") or {}).get("TU_pelec", {}).get("depth_pu")),
+        ("largest gate speed [pu/s]", lambda f: f.get("gate_max_rate_pu_per_s")),
+        ("measured droop [pu]", lambda f: (f.get("droop") or {}).get("measured_droop_pu")),
+        ("lowest frequency deviation [pu]", lambda f: f.get("freq_min_pu")),
+        ("power resonance [Hz]", lambda f: f.get("resonance_hz")),
+        ("sinus gain of the gate [pu/pu]", lambda f: (f.get("sinus") or {}).get("gate", {}).get("gain")),
+        ("sinus phase of TU_pelec [deg]", lambda f: (f.get("sinus") or {}).get("TU_pelec", {}).get("phase_deg")),
+    )
+    for n, figs in (v.get("figures") or {}).items():
+        meas, base = figs.get("measured") or {}, figs.get("baseline") or {}
+        for label, get in picks:
+            a, b_ = get(meas), get(base)
+            if a is None and b_ is None:
+                continue
+            side.append((f"#{n}", label, fmt(a), fmt(b_)))
     cal = v.get("calibration") or {}
     calibration = [(k, fmt((cal.get("plan") or {}).get(k)), fmt(val),
                     fmt((cal.get("uncertainty") or {}).get(k)))
@@ -835,6 +857,7 @@ def _validation(b: _Builder, run) -> dict | None:
         "nrmse_definition": v.get("nrmse_definition", ""),
         "ranking": ranking,
         "calibration": calibration,
+        "side_by_side": side,
         "figures": figures,
     }
 

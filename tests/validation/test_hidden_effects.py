@@ -433,3 +433,23 @@ def test_cli_refuses_a_sim_run(tmp_path):
     lines = re.sub(r"\x1b\[[0-9;]*m", "", result.stderr).splitlines()
     assert len(lines) == 1, result.stderr
     assert lines[0].startswith("error: ") and "a sim run" in lines[0] and "bench" in lines[0]
+
+
+def test_the_validation_chapter_renders_in_the_report(campaign_of):
+    """The report of a validated bench run has the validation chapter with its findings."""
+    import shutil
+
+    from pypdf import PdfReader
+
+    from campaign.report import render_report
+
+    campaign = campaign_of("report of a dead time", {"servo_dead_time": {"dead_time_s": 0.25}},
+                           (1, 4))
+    run = campaign.run_dir.parent / "report-copy"
+    shutil.copytree(campaign.run_dir, run)
+    out = render_report(run)
+    text = "\n".join(page.extract_text() for page in PdfReader(out.pdf).pages)
+    assert "Model validation" in text
+    assert "servo_dead_time" in text and "dead_time_s" in text
+    assert "Hypotheses tried" in text and "Tests and simulations" in text
+    assert "measured and simulated on the plan's model" in text
