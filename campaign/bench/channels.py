@@ -146,9 +146,9 @@ class BenchTrace:
 
     def to_pandas(self) -> pd.DataFrame:
         """The trace as a table: ``time_s`` and each signal with its unit (``gate_pu``...)."""
-        data = {"time_s": self.time_s}
-        data.update({f"{k}_pu": v for k, v in self.signals.items()})
-        return pd.DataFrame(data)
+        from ..simulator.core import trace_frame
+
+        return trace_frame(self.time_s, self.signals)
 
 
 def _sha256(raw: RawRecording) -> str:

@@ -22,6 +22,13 @@ from . import disturbances as dist
 from .kernel import BAND_WIDTH, N_OUT, N_PARAMS, OUT, P, run_kernel
 
 
+def trace_frame(time_s, signals: dict) -> pd.DataFrame:
+    """A trace as a table: ``time_s`` and each per-unit signal as ``<name>_pu``."""
+    data = {"time_s": time_s}
+    data.update({f"{k}_pu": v for k, v in signals.items()})
+    return pd.DataFrame(data)
+
+
 @dataclass(frozen=True)
 class InitialConditions:
     """Initial conditions of a test: as planned and as computed by the model."""
@@ -77,9 +84,7 @@ class SimulationResult:
 
     def to_pandas(self) -> pd.DataFrame:
         """The trace as a table: ``time_s`` and each signal with its unit (``gate_pu``...)."""
-        data = {"time_s": self.time_s}
-        data.update({f"{k}_pu": v for k, v in self.signals.items()})
-        return pd.DataFrame(data)
+        return trace_frame(self.time_s, self.signals)
 
 
 # ----------------------------------------------------------------- parameters
