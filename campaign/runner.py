@@ -8,20 +8,19 @@ leaves nothing behind; an existing folder is never written into.
 
 from __future__ import annotations
 
-import datetime as _dt
 import hashlib
 import importlib.metadata
 import json
-import os
 import platform
-import shutil
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
+from . import run_folder as rf
 from .errors import RunError, SimulationError
-from .plan import Plan, load_plan, plan_checksum
+from .plan import Plan, load_plan
+from .run_folder import default_run_folder  # noqa: F401  (part of the runner's interface)
 from .simulator import SimulationResult, bases, simulate
 
 PACKAGES = ("numpy", "scipy", "pandas", "numba", "pydantic", "PyYAML", "typer")
@@ -35,17 +34,6 @@ class RunSummary:
     results: dict
     analyses: dict
     skipped: list = field(default_factory=list)
-
-
-def default_run_folder(plan_path: str | Path, runs_root: str | Path = "runs") -> Path:
-    """``runs/<plan name>-<YYYYmmdd-HHMMSS>``, with a suffix if that exists already."""
-    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    base = Path(runs_root) / f"{Path(plan_path).stem}-{stamp}"
-    folder, n = base, 1
-    while folder.exists():
-        n += 1
-        folder = base.with_name(f"{base.name}-{n}")
-    return folder
 
 
 def _versions() -> dict[str, str]:
@@ -164,6 +152,69 @@ def _analyse(plan: Plan, traces: dict, progress=None) -> dict:
     return out
 
 
+def _resolve_plan(plan_path: Path) -> tuple[Path, Path, rf.RunFolder | None]:
+    """The plan file and the folder its file names are relative to.
+
+    A run folder (or its ``plan.yaml``) runs again from its own copies: its plan as run, and
+    the recordings and disturbance files under ``inputs/``, each checked against the
+    manifest's checksum.
+    """
+    if plan_path.is_dir() or (plan_path.name == rf.PLAN_COPY
+                              and (plan_path.parent / rf.MANIFEST).is_file()):
+        folder = plan_path if plan_path.is_dir() else plan_path.parent
+        run = rf.open_run(folder, results=False)
+        if run.warnings:
+            raise RunError(f"{run.warnings[0]}; a run folder runs again only as it was made")
+        return folder / rf.PLAN_COPY, run.input_dir, run
+    return plan_path, plan_path.parent, None
+
+
+def _check_copies(run: rf.RunFolder, plan: Plan, chosen: Iterable[int], source: str,
+                  plan_dir: Path) -> None:
+    """Every input a re-run reads from a run folder is there and unchanged."""
+    entries = {e.get("declared"): e for e in run.manifest.get("inputs") or []}
+    for declared, path in _input_files(plan, chosen, source, plan_dir):
+        e = entries.get(declared)
+        where = f"{run.folder / rf.MANIFEST}: inputs"
+        if e is None:
+            raise RunError(f"{where}: no copy of {declared!r} in the run folder; it was not "
+                           "part of the run (run the original plan)")
+        target = path if e.get("copy") is None else run.path(e["copy"], f"inputs {declared!r}")
+        if not target.is_file():
+            raise RunError(f"{where}: {target} is missing")
+        if rf.sha256_file(target) != e.get("sha256"):
+            raise RunError(f"{target}: differs from the file the run read (its SHA-256 differs "
+                           "from the manifest's); not run")
+
+
+def _input_files(plan: Plan, chosen: Iterable[int], source: str,
+                 plan_dir: Path) -> list[tuple[str, Path]]:
+    """The files the chosen tests read, ``(name as the plan gives it, file)``: recordings
+    (a COMTRADE record with its partner file) or disturbance files."""
+    from pathlib import PurePosixPath
+
+    files = []
+    wanted = set(chosen)
+    for t in plan.tests:
+        if t.number not in wanted:
+            continue
+        if source == "bench" and t.recording is not None:
+            declared = t.recording.file
+            files.append((declared, plan_dir / declared))
+            if (t.recording.format or "") == "comtrade" or \
+                    Path(declared).suffix.lower() in (".cfg", ".dat"):
+                from .bench.comtrade import comtrade_files
+
+                for partner in comtrade_files(plan_dir / declared):
+                    if partner is not None and partner.is_file() and \
+                            partner.name != Path(declared).name:
+                        files.append((str(PurePosixPath(declared).with_name(partner.name)),
+                                      partner))
+        elif source == "sim" and t.disturbance.kind == "file":
+            files.append((t.disturbance.path, plan_dir / t.disturbance.path))
+    return files
+
+
 def run_plan(
     plan_path: str | Path,
     out: str | Path | None = None,
@@ -176,7 +227,8 @@ def run_plan(
     Parameters
     ----------
     plan_path : path
-        The plan file.
+        The plan file, or a run folder: then its own plan and the copies of its inputs are
+        run again.
     out : path, optional
         The run folder to create; ``runs/<plan>-<time>`` if absent. It must not exist.
     source : {'sim', 'bench'}
@@ -191,7 +243,7 @@ def run_plan(
     ------
     PlanError, SimulationError, RunError
     """
-    plan_path = Path(plan_path)
+    plan_path, plan_dir, earlier = _resolve_plan(Path(plan_path))
     plan = load_plan(plan_path)
     plan_bytes = plan_path.read_bytes()  # the plan as run, even if edited meanwhile
     if source not in ("sim", "bench"):
@@ -204,29 +256,28 @@ def run_plan(
                 f"{plan_path}: no test #{', #'.join(map(str, missing))} in the plan "
                 f"(tests: {', '.join(f'#{n}' for n in sorted(known))})"
             )
-    folder = Path(out) if out is not None else default_run_folder(plan_path)
+    folder = Path(out) if out is not None else rf.default_run_folder(
+        earlier.folder.name if earlier else plan_path)
     if folder.exists():
         raise RunError(f"{folder}: the run folder exists already; runs are never overwritten, "
                        "choose another --out")
+    if earlier is not None:
+        _check_copies(earlier, plan,
+                      [t.number for t in plan.tests if tests is None or t.number in set(tests)],
+                      source, plan_dir)
 
     skipped: list[int] = []
-    inputs = [{"file": str(plan_path), "sha256": hashlib.sha256(plan_bytes).hexdigest()}]
     if source == "sim":
         try:
-            traces = simulate_plan(plan, tests, progress, plan_dir=plan_path.parent)
+            traces = simulate_plan(plan, tests, progress, plan_dir=plan_dir)
         except SimulationError as exc:
             raise SimulationError(f"{plan_path}: {exc}") from None
-        inputs += [
-            {"file": str(plan_path.parent / t.disturbance.path),
-             "sha256": plan_checksum(plan_path.parent / t.disturbance.path)}
-            for t in plan.tests if t.number in traces and t.disturbance.kind == "file"
-        ]
     else:
-        traces, skipped = import_plan(plan, tests, progress, plan_dir=plan_path.parent)
-        inputs += [{"file": str(tr.source), "sha256": tr.sha256} for tr in traces.values()]
+        traces, skipped = import_plan(plan, tests, progress, plan_dir=plan_dir)
     analyses = _analyse(plan, traces)
+    inputs = _input_files(plan, traces, source, plan_dir)
     write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs, skipped,
-                     plan_bytes)
+                     plan_bytes, plan_dir)
     return RunSummary(folder, traces, analyses, skipped)
 
 
@@ -254,20 +305,19 @@ def _initial_conditions(plan: Plan, number: int, trace) -> dict:
 
 
 def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, traces: dict,
-                     analyses: dict, inputs: list, skipped: list | None = None,
-                     plan_bytes: bytes | None = None) -> None:
-    """Write a complete run folder atomically (temporary name, then rename)."""
-    try:
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
-        if tmp.exists():
-            shutil.rmtree(tmp)
-        tmp.mkdir()
-    except OSError as exc:
-        raise RunError(f"{folder}: cannot create the run folder ({exc.strerror})") from None
-    try:
-        plan_bytes = plan_bytes if plan_bytes is not None else plan_path.read_bytes()
-        (tmp / "plan.yaml").write_bytes(plan_bytes)
+                     analyses: dict, inputs: list[tuple[str, Path]],
+                     skipped: list | None = None, plan_bytes: bytes | None = None,
+                     plan_dir: Path | None = None) -> None:
+    """Write a complete run folder atomically (temporary name, then rename).
+
+    ``inputs`` are the files the plan named, ``(name in the plan, file)``: they are copied
+    into the folder's ``inputs/`` with their checksums.
+    """
+    plan_bytes = plan_bytes if plan_bytes is not None else plan_path.read_bytes()
+    plan_dir = plan_dir if plan_dir is not None else plan_path.parent
+
+    def write(tmp: Path) -> None:
+        (tmp / rf.PLAN_COPY).write_bytes(plan_bytes)
         entries = []
         for number, trace in traces.items():
             tdir = tmp / "tests" / str(number)
@@ -282,41 +332,39 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
                 "start_s": test.start_s,
                 "duration_s": test.duration_s,
                 "trace": f"tests/{number}/trace.csv",
+                "sha256": rf.sha256_file(tdir / "trace.csv"),
                 "signals": sorted(trace.signals),
                 "initial_conditions": _initial_conditions(plan, number, trace),
                 "stop_time_s": getattr(trace, "stop_time_s", None),
                 "notes": list(getattr(trace, "notes", [])),
             })
+        mirror, copies = rf.copy_inputs(tmp, plan_dir, inputs)
+        from .analysis.characteristics import characteristics_summary
+
+        results = {"source": source,
+                   "tests": {str(n): a.to_dict() for n, a in analyses.items()},
+                   "characteristics": characteristics_summary(plan)}
+        (tmp / rf.RESULTS).write_text(json.dumps(results, indent=1) + "\n")
         manifest = {
             "campaign": plan.campaign.title,
             "plant": plan.campaign.plant,
             "unit": plan.campaign.unit,
             "source": source,
-            "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "created": rf.now_iso(),
             "plan": {"file": str(plan_path), "sha256": hashlib.sha256(plan_bytes).hexdigest(),
-                     "copy": "plan.yaml"},
-            "inputs": inputs,
+                     "copy": rf.PLAN_COPY},
+            "inputs": [{"file": str(plan_path),
+                        "sha256": hashlib.sha256(plan_bytes).hexdigest()}] + copies,
+            "input_folder": mirror,
+            "results_sha256": rf.sha256_file(tmp / rf.RESULTS),
             "versions": _versions(),
             "per_unit_bases": bases(plan),
             "simulation": plan.simulation.model_dump(),
             "tests": entries,
             "skipped": [{"number": n, "reason": "no recording in the plan"}
                         for n in (skipped or [])],
+            "reports": [],
         }
-        (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, default=str) + "\n")
-        from .analysis.characteristics import characteristics_summary
+        (tmp / rf.MANIFEST).write_text(json.dumps(manifest, indent=2, default=str) + "\n")
 
-        results = {"source": source,
-                   "tests": {str(n): a.to_dict() for n, a in analyses.items()},
-                   "characteristics": characteristics_summary(plan)}
-        (tmp / "results.json").write_text(json.dumps(results, indent=1) + "\n")
-        if folder.exists():
-            raise RunError(f"{folder}: appeared while the run was written; not overwritten")
-        tmp.rename(folder)
-    except OSError as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise RunError(f"{folder}: cannot write the run folder ({exc.strerror or exc}); "
-                       "nothing was kept") from None
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    rf.create_folder(folder, write)

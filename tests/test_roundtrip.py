@@ -61,8 +61,18 @@ def test_a_recording_in_each_format_gives_the_simulated_results(tmp_path, fmt):
         assert fb["droop"]["measured_droop_pu"] == pytest.approx(fs["droop"]["measured_droop_pu"], rel=0.05)
     assert compared >= 5
     manifest = json.loads((bench.folder / "manifest.json").read_text())
-    assert len(manifest["inputs"]) == 3  # the plan and one recording per test, with checksums
+    files = [i for i in manifest["inputs"][1:]]
+    # one recording per test (a COMTRADE record with its .dat), each copied with its checksum
+    assert len(files) == (4 if fmt == "comtrade" else 2)
     assert all(len(i["sha256"]) == 64 for i in manifest["inputs"])
+    for i in files:
+        assert (bench.folder / i["copy"]).read_bytes() == (tmp_path / i["declared"]).read_bytes()
+
+    # the run folder runs again from its own copies, with the original inputs gone
+    shutil.rmtree(tmp_path / "bench")
+    again = run_plan(bench.folder, out=tmp_path / "run-again", source="bench")
+    res_again = json.loads((again.folder / "results.json").read_text())["tests"]
+    assert res_again == res_bench
 
 
 def test_the_example_bench_recordings_give_the_methodology_results(tmp_path):

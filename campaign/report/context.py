@@ -824,7 +824,7 @@ def _validation(b: _Builder, run) -> dict | None:
                    for k, val in (cal.get("fitted") or {}).items()]
     figures = []
     for n in v.get("tests", []):
-        path = run.folder / "validation" / f"{n}.csv"
+        path = run.path(f"validation/{n}.csv", "validation overlays")
         if not path.is_file():
             continue
         table = pd.read_csv(path)

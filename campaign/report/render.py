@@ -50,6 +50,8 @@ class ReportOutput:
         Figures in the document.
     seconds : float
         Wall time of the render [s].
+    warnings : list of str
+        What the run folder's checks found (a file edited after the run, stale reports).
     """
 
     pdf: Path
@@ -58,6 +60,7 @@ class ReportOutput:
     pages: int
     figures: int
     seconds: float = 0.0
+    warnings: tuple = ()
 
 
 def default_templates_dir() -> Path:
@@ -355,7 +358,8 @@ def _make_parallel(jobs, folder, progress, workers):
 
 
 def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = False,
-                  progress: Callable[[int, int, str], None] | None = None) -> ReportOutput:
+                  progress: Callable[[int, int, str], None] | None = None,
+                  force: bool = False) -> ReportOutput:
     """Render a run folder into a PDF report.
 
     Parameters
@@ -363,13 +367,16 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     run_dir : path
         The run folder (``campaign run``'s output, simulation or bench).
     out_pdf : path, optional
-        The PDF to write; ``RUN_DIR/report.pdf`` if absent.
+        The PDF to write; ``RUN_DIR/report.pdf`` if absent. An existing file is replaced
+        only if it is a report this run's manifest records, unchanged since (or ``force``).
     templates_dir : path, optional
         A folder of templates and stylesheets that replace the defaults of the same name.
     keep_html : bool
         Keep the intermediate HTML (``<pdf>.html``) and its figures (``<pdf stem>_files/``).
     progress : callable(done, total, label), optional
         Called while the figures are made.
+    force : bool
+        Replace an existing ``out_pdf`` (and HTML, figure folder) that is not the tool's own.
 
     Returns
     -------
@@ -378,55 +385,81 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     Raises
     ------
     ReportError
-        A missing or invalid run folder, a bad templates folder, a template error (file and
-        line), a malformed discussion file.
+        A bad templates folder, a template error (file and line), a malformed discussion
+        file, an output that would replace a file the tool did not write.
+    RunError
+        A missing or invalid run folder.
     """
+    from ..run_folder import guard_read, open_run, record_report, stale_reports
     from .context import build_context
     from .discussion import ensure_discussion, parse_discussion
-    from .run import load_run
 
     t0 = time.perf_counter()
-    run = load_run(run_dir)
+    run = open_run(run_dir)
+    warnings = list(run.warnings) + stale_reports(run)
     dirs = search_path(templates_dir)
     env = environment(dirs)
     out_pdf = Path(out_pdf) if out_pdf is not None else run.folder / "report.pdf"
-    if out_pdf.is_dir():
-        raise ReportError(f"--out {out_pdf}: is a folder; expected a PDF file name")
-    if not out_pdf.parent.is_dir():
-        raise ReportError(f"--out {out_pdf}: no such folder {out_pdf.parent}")
+    html_out = out_pdf.with_suffix(".html")
+    assets_out = out_pdf.parent / f"{out_pdf.stem}_files"
+    _check_targets(run, out_pdf, html_out if keep_html else None,
+                   assets_out if keep_html else None, force)
     plan = run.plan
     tests = [plan.test(n) for n in run.test_numbers]
-    observations = {n: run.result(n).get("observations") or [] for n in run.test_numbers}
+    with guard_read(run, "the report"):
+        observations = {n: run.result(n).get("observations") or [] for n in run.test_numbers}
     disc_path, _ = ensure_discussion(run.folder, plan, tests, observations, run.source)
     discussion = parse_discussion(disc_path, run.test_numbers)
-    context, jobs = build_context(run, discussion)
+    with guard_read(run, "the report"):
+        context, jobs = build_context(run, discussion)
     css = stylesheets(env)
 
-    if keep_html:
-        base = out_pdf.parent
-        assets = base / f"{out_pdf.stem}_files"
-        if assets.exists():
-            shutil.rmtree(assets)
-        cleanup = None
-    else:
-        cleanup = tempfile.mkdtemp(prefix="campaign-report-")
-        base = Path(cleanup)
-        assets = base / f"{out_pdf.stem}_files"
+    cleanup = tempfile.mkdtemp(prefix="campaign-report-")
+    base = Path(cleanup)
+    assets = base / f"{out_pdf.stem}_files"
     try:
         assign_files(jobs, assets)
         html = render_with_contents(env, "report.html.j2", context)  # template errors first
-        make_figures(jobs, assets, progress)
-        html_path = None
-        if keep_html:
-            html_path = out_pdf.with_suffix(".html")
-            html_path.write_text(_with_styles(html, css), encoding="utf-8")
+        with guard_read(run, "the report's figures"):
+            make_figures(jobs, assets, progress)
         fetcher = LocalFetcher([run.folder, assets, *dirs])
         pages = write_pdf(html, base, out_pdf, css, None, fetcher)
+        html_path = None
+        if keep_html:  # beside the PDF, with its figures (the tool's own folder, marked)
+            from ..run_folder import ASSETS_MARK
+
+            (assets / ASSETS_MARK).write_text(f"figures of {out_pdf.name}, made by campaign\n")
+            if assets_out.exists():
+                shutil.rmtree(assets_out)
+            shutil.copytree(assets, assets_out)
+            html_path = html_out
+            html_path.write_text(_with_styles(html, css), encoding="utf-8")
     finally:
-        if cleanup:
-            shutil.rmtree(cleanup, ignore_errors=True)
+        shutil.rmtree(cleanup, ignore_errors=True)
+    record_report(run.folder, out_pdf, html_path)
     return ReportOutput(out_pdf, html_path, disc_path, pages, len(jobs),
-                        time.perf_counter() - t0)
+                        time.perf_counter() - t0, tuple(warnings))
+
+
+def _check_targets(run, pdf: Path, html: Path | None, assets: Path | None, force: bool) -> None:
+    """The report may replace only what the tool wrote itself (or anything, with force)."""
+    from ..run_folder import own_assets, own_file
+
+    if pdf.suffix.lower() != ".pdf":
+        raise ReportError(f"--out {pdf}: expected a file name ending in .pdf")
+    if pdf.is_dir():
+        raise ReportError(f"--out {pdf}: is a folder; expected a PDF file name")
+    if not pdf.parent.is_dir():
+        raise ReportError(f"--out {pdf}: no such folder {pdf.parent}")
+    if force:
+        return
+    for path in (pdf, html):
+        if path is not None and path.exists() and not own_file(run, path):
+            raise ReportError(f"{path}: exists and is not a report this run made (or it was "
+                              "changed since); not replaced: choose another --out, or --force")
+    if assets is not None and assets.exists() and not own_assets(assets):
+        raise ReportError(f"{assets}: exists and is not a figure folder this tool made; not "
+                          "replaced: choose another --out, or --force")
 
 
 def _with_styles(html: str, css: list[tuple[str, str]]) -> str:

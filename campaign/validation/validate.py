@@ -11,8 +11,9 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +22,18 @@ import yaml
 
 from ..analysis.results import analyse_test
 from ..errors import CampaignError
-from ..plan import load_plan
 from ..plan.schema import Plan
+from ..run_folder import (
+    VALIDATION,
+    keep_earlier_validation,
+    mark_stale_reports,
+    now_iso,
+    open_run,
+    partial_name,
+    remove_stale_partials,
+    sha256_file,
+    update_manifest,
+)
 from . import hypotheses as hyp
 from .compare import compare_signal
 from .diagnose import Diagnosis, diagnose
@@ -34,35 +45,11 @@ class ValidationError(CampaignError):
     """A run cannot be validated (not a bench run, missing traces, bad --tests)."""
 
 
-@dataclass(frozen=True)
-class Trace:
-    """A test's trace read back from a run folder."""
-
-    time_s: np.ndarray
-    signals: dict
-
-
 def read_run(run_dir: Path) -> tuple[Plan, dict, dict]:
-    """The plan, the manifest and the traces of a run folder."""
-    run_dir = Path(run_dir)
-    manifest_path = run_dir / "manifest.json"
-    if not manifest_path.is_file():
-        raise ValidationError(f"{run_dir}: not a run folder (no manifest.json)")
-    try:
-        manifest = json.loads(manifest_path.read_text())
-    except (OSError, ValueError) as exc:
-        raise ValidationError(f"{manifest_path}: unreadable ({exc})") from None
-    plan = load_plan(run_dir / "plan.yaml")
-    traces = {}
-    for entry in manifest.get("tests", []):
-        path = run_dir / entry["trace"]
-        try:
-            table = pd.read_csv(path)
-        except (OSError, ValueError) as exc:
-            raise ValidationError(f"{path}: unreadable trace ({exc})") from None
-        signals = {c[:-3]: table[c].to_numpy(float) for c in table.columns if c.endswith("_pu")}
-        traces[int(entry["number"])] = Trace(table["time_s"].to_numpy(float), signals)
-    return plan, manifest, traces
+    """The plan, the manifest and the traces of a run folder (checked on the way)."""
+    run = open_run(run_dir, results=False)
+    return run.plan, run.manifest, {e["number"]: run.trace(e["number"])
+                                    for e in run.manifest["tests"]}
 
 
 CALIBRATED = (
@@ -235,7 +222,9 @@ def validate_run(
         What ``validation.json`` holds.
     """
     run_dir = Path(run_dir)
-    plan, manifest, traces = read_run(run_dir)
+    run = open_run(run_dir, results=False)
+    plan, manifest = run.plan, run.manifest
+    traces = {e["number"]: run.trace(e["number"]) for e in manifest["tests"]}
     if manifest.get("source") != "bench":
         raise ValidationError(f"{run_dir}: a {manifest.get('source')} run; validation needs a "
                               "bench run (campaign run PLAN --source bench)")
@@ -285,6 +274,7 @@ def validate_run(
     findings = _findings(diag, causes, nrmse)
     result = {
         "run": str(run_dir),
+        "created": now_iso(),
         "tests": numbers,
         "verdict": diag.verdict,
         "causes": causes,
@@ -293,7 +283,7 @@ def validate_run(
                             "levels after the disturbance, over the measured range after it",
         "gain": gain,
         "findings": findings,
-        "warnings": diag.warnings + calibration["warnings"],
+        "warnings": run.warnings + diag.warnings + calibration["warnings"],
         "ranking": [
             {"name": t.name, "round": t.round, "delta_bic": t.delta_bic,
              "residual_share_removed": t.excess_share, "cross_validation": f"{t.cv_wins}/{t.cv_tests}",
@@ -307,10 +297,7 @@ def validate_run(
         "figures": figures,
     }
     result = _jsonable(result)
-    _write_overlays(run_dir, numbers, traces, base_sims, ext_sims, classical)
-    tmp = run_dir / f".validation.json.partial-{os.getpid()}"
-    tmp.write_text(json.dumps(result, indent=1) + "\n")
-    tmp.replace(run_dir / "validation.json")
+    _write_validation(run_dir, result, numbers, traces, base_sims, ext_sims, classical)
     if write_plan is not None:
         write_extended_plan(run_dir / "plan.yaml", diag.plan, write_plan)
         result["extended_plan"] = str(write_plan)
@@ -336,9 +323,43 @@ def _findings(diag: Diagnosis, causes: list, nrmse: dict) -> list[str]:
     return out
 
 
-def _write_overlays(run_dir, numbers, traces, base, ext, classical) -> None:
-    folder = run_dir / "validation"
-    folder.mkdir(exist_ok=True)
+def _write_validation(run_dir: Path, result: dict, numbers, traces, base, ext,
+                      classical) -> None:
+    """Write ``validation.json`` and its overlays; an earlier validation is kept numbered,
+    the manifest records the new one's checksum and marks the reports made before stale.
+
+    ``result['replaced']`` says what was kept aside, ``result['stale_reports']`` which
+    reports no longer show the folder's results.
+    """
+    remove_stale_partials(run_dir)
+    tmp_dir = partial_name(run_dir / "validation")
+    tmp_json = partial_name(run_dir / VALIDATION)
+    try:
+        tmp_dir.mkdir()
+        _write_overlays(tmp_dir, numbers, traces, base, ext, classical)
+        result["replaced"] = None
+        text = json.dumps(result, indent=1) + "\n"
+        tmp_json.write_text(text)
+        result["replaced"] = keep_earlier_validation(run_dir)
+        if result["replaced"] is not None:  # the file says what it replaced
+            text = json.dumps(result, indent=1) + "\n"
+            tmp_json.write_text(text)
+        os.replace(tmp_dir, run_dir / "validation")
+        os.replace(tmp_json, run_dir / VALIDATION)
+    except OSError as exc:
+        raise ValidationError(f"{run_dir}: cannot write the validation "
+                              f"({exc.strerror or exc})") from None
+    finally:
+        shutil.rmtree(tmp_dir, ignore_errors=True)
+        tmp_json.unlink(missing_ok=True)
+    sha = sha256_file(run_dir / VALIDATION)
+    update_manifest(run_dir, lambda m: m.update(
+        validation={"file": VALIDATION, "sha256": sha, "created": result["created"],
+                    "tests": numbers}))
+    result["stale_reports"] = mark_stale_reports(run_dir)
+
+
+def _write_overlays(folder: Path, numbers, traces, base, ext, classical) -> None:
     for n in numbers:
         data = {"time_s": traces[n].time_s}
         for label, src in (("measured", traces[n].signals), ("plan", base[n].signals),

@@ -7,8 +7,9 @@ import re
 
 import pytest
 
+from campaign.errors import RunError
 from campaign.plan import load_plan
-from campaign.report import ReportError, fmt_value, render_report
+from campaign.report import fmt_value, render_report
 
 CHAPTERS = ["Introduction", "Validating models", "Preparation before tests",
             "Hydraulic turbine model", "Speed governor model", "Tests", "Recommendations",
@@ -137,13 +138,13 @@ def test_kept_html_and_figures_are_vector(trimmed_report):
 
 
 def test_missing_run_folder(tmp_path):
-    with pytest.raises(ReportError, match="no such run folder"):
+    with pytest.raises(RunError, match="no such run folder"):
         render_report(tmp_path / "nope")
-    with pytest.raises(ReportError, match=r"not a run folder \(no manifest.json"):
+    with pytest.raises(RunError, match=r"not a run folder \(no manifest.json"):
         render_report(tmp_path)
 
 
 def test_invalid_results(tiny_run):
     (tiny_run / "results.json").write_text("{not json")
-    with pytest.raises(ReportError, match=r"results.json:1: not valid JSON"):
+    with pytest.raises(RunError, match=r"results.json:1: not valid JSON"):
         render_report(tiny_run)

@@ -1,0 +1,59 @@
+"""The report replaces only what it wrote itself; a report older than its run is stale."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from campaign.report import ReportError, render_report
+
+
+def test_a_report_replaces_its_own_and_says_when_it_was_stale(tiny_run):
+    first = render_report(tiny_run)
+    assert first.pdf == tiny_run / "report.pdf" and first.warnings == ()
+    manifest = json.loads((tiny_run / "manifest.json").read_text())
+    (entry,) = manifest["reports"]
+    assert entry["pdf"] == "report.pdf" and entry["stale"] is False
+    assert set(entry["made_from"]) == {"results.json", "validation.json", "plan.yaml",
+                                       "discussion.md"}
+    disc = tiny_run / "discussion.md"
+    disc.write_text(disc.read_text() + "\nThe engineer's remark.\n")
+    second = render_report(tiny_run)  # its own, unchanged file: replaced
+    assert len(second.warnings) == 1
+    assert second.warnings[0].startswith("report.pdf (made ")
+    assert second.warnings[0].endswith("is stale: discussion.md changed since")
+    manifest = json.loads((tiny_run / "manifest.json").read_text())
+    assert len(manifest["reports"]) == 1 and manifest["reports"][0]["created"] >= entry["created"]
+
+
+def test_an_existing_file_that_is_not_its_report_is_never_replaced(tiny_run, tmp_path):
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    plan = victim / "example.yaml"
+    plan.write_text("the user's plan")
+    with pytest.raises(ReportError, match=r"example.yaml: expected a file name ending in .pdf"):
+        render_report(tiny_run, out_pdf=plan)
+    important = victim / "important.pdf"
+    important.write_bytes(b"%PDF-1.4 someone else's")
+    with pytest.raises(ReportError, match=r"important.pdf: exists and is not a report this run "
+                                          r"made .*choose another --out, or --force"):
+        render_report(tiny_run, out_pdf=important)
+    important.unlink()
+    (victim / "important.html").write_text("<p>the user's page</p>")
+    with pytest.raises(ReportError, match=r"important.html: exists and is not a report"):
+        render_report(tiny_run, out_pdf=important, keep_html=True)
+    (victim / "important.html").unlink()
+    files = victim / "important_files"
+    files.mkdir()
+    (files / "notes.txt").write_text("the user's notes")
+    with pytest.raises(ReportError, match=r"important_files: exists and is not a figure folder"):
+        render_report(tiny_run, out_pdf=important, keep_html=True)
+    assert (files / "notes.txt").read_text() == "the user's notes"
+    assert plan.read_text() == "the user's plan" and not important.exists()
+    # the tool's own report beside the user's file is fine; --force replaces anything
+    (victim / "important.html").write_text("<p>the user's page</p>")
+    out = render_report(tiny_run, out_pdf=important, keep_html=True, force=True)
+    assert out.pdf.read_bytes().startswith(b"%PDF")
+    assert "the user's page" not in out.html.read_text()
+    assert (files / ".campaign-figures").is_file() and not (files / "notes.txt").exists()
