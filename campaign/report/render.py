@@ -408,34 +408,40 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     tests = [plan.test(n) for n in run.test_numbers]
     with guard_read(run, "the report"):
         observations = {n: run.result(n).get("observations") or [] for n in run.test_numbers}
-    disc_path, _ = ensure_discussion(run.folder, plan, tests, observations, run.source)
-    discussion = parse_discussion(disc_path, run.test_numbers)
-    with guard_read(run, "the report"):
-        context, jobs = build_context(run, discussion)
-    css = stylesheets(env)
-
-    cleanup = tempfile.mkdtemp(prefix="campaign-report-")
-    base = Path(cleanup)
-    assets = base / f"{out_pdf.stem}_files"
+    disc_path, stub_written = ensure_discussion(run.folder, plan, tests, observations,
+                                                run.source)
     try:
-        assign_files(jobs, assets)
-        html = render_with_contents(env, "report.html.j2", context)  # template errors first
-        with guard_read(run, "the report's figures"):
-            make_figures(jobs, assets, progress)
-        fetcher = LocalFetcher([run.folder, assets, *dirs])
-        pages = write_pdf(html, base, out_pdf, css, None, fetcher)
-        html_path = None
-        if keep_html:  # beside the PDF, with its figures (the tool's own folder, marked)
-            from ..run_folder import ASSETS_MARK
+        discussion = parse_discussion(disc_path, run.test_numbers)
+        with guard_read(run, "the report"):
+            context, jobs = build_context(run, discussion)
+        css = stylesheets(env)
 
-            (assets / ASSETS_MARK).write_text(f"figures of {out_pdf.name}, made by campaign\n")
-            if assets_out.exists():
-                shutil.rmtree(assets_out)
-            shutil.copytree(assets, assets_out)
-            html_path = html_out
-            html_path.write_text(_with_styles(html, css), encoding="utf-8")
-    finally:
-        shutil.rmtree(cleanup, ignore_errors=True)
+        cleanup = tempfile.mkdtemp(prefix="campaign-report-")
+        base = Path(cleanup)
+        assets = base / f"{out_pdf.stem}_files"
+        try:
+            assign_files(jobs, assets)
+            html = render_with_contents(env, "report.html.j2", context)  # template errors first
+            with guard_read(run, "the report's figures"):
+                make_figures(jobs, assets, progress)
+            fetcher = LocalFetcher([run.folder, assets, *dirs])
+            pages = write_pdf(html, base, out_pdf, css, None, fetcher)
+            html_path = None
+            if keep_html:  # beside the PDF, with its figures (the tool's own folder, marked)
+                from ..run_folder import ASSETS_MARK
+
+                (assets / ASSETS_MARK).write_text(f"figures of {out_pdf.name}, made by campaign\n")
+                if assets_out.exists():
+                    shutil.rmtree(assets_out)
+                shutil.copytree(assets, assets_out)
+                html_path = html_out
+                html_path.write_text(_with_styles(html, css), encoding="utf-8")
+        finally:
+            shutil.rmtree(cleanup, ignore_errors=True)
+    except BaseException:  # a failed report leaves the folder as it was
+        if stub_written:
+            disc_path.unlink(missing_ok=True)
+        raise
     record_report(run.folder, out_pdf, html_path)
     return ReportOutput(out_pdf, html_path, disc_path, pages, len(jobs),
                         time.perf_counter() - t0, tuple(warnings))
