@@ -912,6 +912,8 @@ def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
             "created": created[:10],
             "tests": len(numbers),
             "all_tests": len(plan.tests),
+            # files changed after the run (checksums against the manifest's), by their names
+            "integrity": [w.replace(f"{run.folder}/", "") for w in run.warnings],
         },
         "dates": {"start": c.start_date.isoformat(), "end": end_date.isoformat(),
                   "report": _dt.date.today().isoformat()},

@@ -19,10 +19,20 @@ def test_a_report_replaces_its_own_and_says_when_it_was_stale(tiny_run):
                                        "discussion.md"}
     disc = tiny_run / "discussion.md"
     disc.write_text(disc.read_text() + "\nThe engineer's remark.\n")
+    plan = tiny_run / "plan.yaml"
+    plan.write_text(plan.read_text() + "\n# edited after the run\n")
     second = render_report(tiny_run)  # its own, unchanged file: replaced
-    assert len(second.warnings) == 1
-    assert second.warnings[0].startswith("report.pdf (made ")
-    assert second.warnings[0].endswith("is stale: discussion.md changed since")
+    assert len(second.warnings) == 2
+    assert second.warnings[0] == (f"{plan}: edited after the run (the plan as run: its "
+                                  "SHA-256 differs from the manifest's)")
+    assert second.warnings[1].startswith("report.pdf (made ")
+    assert second.warnings[1].endswith("is stale: plan.yaml, discussion.md changed since")
+    from pypdf import PdfReader
+
+    text = " ".join(" ".join((p.extract_text() or "").split())
+                    for p in PdfReader(second.pdf).pages[:4])
+    assert "Files of the run folder were changed after the run" in text
+    assert "plan.yaml: edited after the run" in text
     manifest = json.loads((tiny_run / "manifest.json").read_text())
     assert len(manifest["reports"]) == 1 and manifest["reports"][0]["created"] >= entry["created"]
 
