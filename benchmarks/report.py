@@ -36,19 +36,17 @@ def main(argv=None) -> int:
         summary = run_plan(ROOT / "plans" / "example.yaml", out=tmp / "run")
         t_run = time.perf_counter() - t0
         print(f"run: {len(summary.results)} tests simulated and analysed, {t_run:.1f} s")
-        stages = {}
+        stages = {}  # each stage's start
 
-        def progress(done, total, label):
-            stages.setdefault("figures start", time.perf_counter())
-            stages["figures end"] = time.perf_counter()
+        def progress(stage, done, total, item=""):
+            stages.setdefault(stage, time.perf_counter())
 
         t1 = time.perf_counter()
         out = render_report(summary.folder, progress=progress)
         t_report = time.perf_counter() - t1
-        if stages:
-            t_fig = stages["figures end"] - stages["figures start"]
-            print(f"  context and HTML {stages['figures start'] - t1:.1f} s, figures "
-                  f"{t_fig:.1f} s, PDF {t1 + t_report - stages['figures end']:.1f} s")
+        starts = list(stages.items()) + [("end", t1 + t_report)]
+        print("  " + ", ".join(f"{stage.lower()} {t_next - t:.1f} s" for (stage, t), (_, t_next)
+                               in zip(starts, starts[1:], strict=False)))
         print(f"report: {out.pages} pages, {out.figures} figures, {t_report:.1f} s")
         print(f"target: < {TARGET_S:g} s: {'met' if t_report < TARGET_S else 'NOT met'}")
         if args.keep:

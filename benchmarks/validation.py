@@ -46,7 +46,8 @@ TARGET_S = 60.0
 
 
 class Bar:
-    """A rich progress bar fed by the library's ``progress(done, total, label)`` callback."""
+    """A rich progress bar fed by the library's ``progress(stage, done, total, item)``
+    callback (:mod:`campaign.progress`)."""
 
     def __init__(self, title: str):
         self.title = title
@@ -64,10 +65,10 @@ class Bar:
     def __exit__(self, *exc):
         return self.progress.__exit__(*exc)
 
-    def __call__(self, done: int, total: int, label: str) -> None:
+    def __call__(self, stage: str, done: int, total: int | None, item: str = "") -> None:
         self.updates += 1
         self.progress.update(self.task, completed=done, total=total,
-                             description=f"{self.title}: {label}")
+                             description=f"{self.title}: {stage} {item}")
 
 
 def make_campaign(folder: Path, seed: int) -> Path:

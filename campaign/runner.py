@@ -15,13 +15,14 @@ import json
 import os
 import platform
 import shutil
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import __version__
 from .errors import RunError, SimulationError
 from .plan import Plan, load_plan, plan_checksum
+from .progress import Progress, no_progress
 from .simulator import SimulationResult, bases, simulate
 
 PACKAGES = ("numpy", "scipy", "pandas", "numba", "pydantic", "PyYAML", "typer")
@@ -99,31 +100,30 @@ def read_signal_file(plan_dir: Path, test) -> tuple:
 def simulate_plan(
     plan: Plan,
     tests: Iterable[int] | None = None,
-    progress: Callable[[int, int, str], None] | None = None,
+    progress: Progress | None = None,
     plan_dir: str | Path = ".",
 ) -> dict[int, SimulationResult]:
     """Simulate the plan's tests (all, or the numbers given), in the plan's order.
 
     ``file`` disturbances are read relative to ``plan_dir``.
     """
+    progress = progress or no_progress
     chosen = [t for t in plan.tests if tests is None or t.number in set(tests)]
     results = {}
     for i, test in enumerate(chosen):
-        if progress is not None:
-            progress(i, len(chosen), f"Test #{test.number}: {test.title}")
+        progress("Simulating", i, len(chosen), f"#{test.number} {test.title}")
         signal = None
         if test.disturbance.kind == "file":
             signal = read_signal_file(Path(plan_dir), test)
         results[test.number] = simulate(plan, test, signal=signal)
-    if progress is not None:
-        progress(len(chosen), len(chosen), "done")
+    progress("Simulating", len(chosen), len(chosen))
     return results
 
 
 def import_plan(
     plan: Plan,
     tests: Iterable[int] | None = None,
-    progress: Callable[[int, int, str], None] | None = None,
+    progress: Progress | None = None,
     plan_dir: str | Path = ".",
 ) -> tuple[dict, list[int]]:
     """Import the bench recordings of the plan's tests.
@@ -144,23 +144,25 @@ def import_plan(
     chosen = [t for t in chosen if t.recording is not None]
     if not chosen:
         raise RunError("--source bench: no test of the plan declares a 'recording'")
+    progress = progress or no_progress
     traces = {}
     for i, test in enumerate(chosen):
-        if progress is not None:
-            progress(i, len(chosen), f"Importing test #{test.number}: {test.recording.file}")
+        progress("Importing", i, len(chosen), f"#{test.number} {test.recording.file}")
         traces[test.number] = load_bench_test(plan, test, plan_dir)
-    if progress is not None:
-        progress(len(chosen), len(chosen), "done")
+    progress("Importing", len(chosen), len(chosen))
     return traces, missing
 
 
-def _analyse(plan: Plan, traces: dict, progress=None) -> dict:
+def _analyse(plan: Plan, traces: dict, progress: Progress | None = None) -> dict:
     from .analysis.results import analyse_test
 
+    progress = progress or no_progress
     out = {}
-    for number, tr in traces.items():
+    for i, (number, tr) in enumerate(traces.items()):
+        progress("Analysis", i, len(traces), f"#{number} {plan.test(number).title}")
         out[number] = analyse_test(plan, plan.test(number), tr.time_s, tr.signals,
                                    getattr(tr, "stop_time_s", None))
+    progress("Analysis", len(traces), len(traces))
     return out
 
 
@@ -169,7 +171,7 @@ def run_plan(
     out: str | Path | None = None,
     source: str = "sim",
     tests: Iterable[int] | None = None,
-    progress: Callable[[int, int, str], None] | None = None,
+    progress: Progress | None = None,
 ) -> RunSummary:
     """Run a plan and write its run folder.
 
@@ -184,13 +186,16 @@ def run_plan(
         declare (tests without one are skipped).
     tests : iterable of int, optional
         Test numbers to run; all if absent.
-    progress : callable(done, total, label), optional
-        Called before each test and at the end.
+    progress : callable(stage, done, total, item), optional
+        Told each stage: reading the plan, each test simulated or imported, each test
+        analysed, writing the folder (see :mod:`campaign.progress`).
 
     Raises
     ------
     PlanError, SimulationError, RunError
     """
+    progress = progress or no_progress
+    progress("Reading the plan", 0, None, str(plan_path))
     plan_path = Path(plan_path)
     plan = load_plan(plan_path)
     plan_bytes = plan_path.read_bytes()  # the plan as run, even if edited meanwhile
@@ -224,7 +229,8 @@ def run_plan(
     else:
         traces, skipped = import_plan(plan, tests, progress, plan_dir=plan_path.parent)
         inputs += [{"file": str(tr.source), "sha256": tr.sha256} for tr in traces.values()]
-    analyses = _analyse(plan, traces)
+    analyses = _analyse(plan, traces, progress)
+    progress("Writing the run folder", 0, None, str(folder))
     write_run_folder(folder, plan_path, plan, source, traces, analyses, inputs, skipped,
                      plan_bytes)
     return RunSummary(folder, traces, analyses, skipped)

@@ -114,10 +114,16 @@ def test_trace_holds_the_simulated_signals(run):
         assert_allclose(trace[f"{name}_pu"], result.signals[name], rtol=1e-6, atol=1e-9)
 
 
-def test_progress_reports_each_test(run):
+def test_progress_reports_each_stage(run):
+    # campaign.progress: each stage starts at 0 with its total, counted stages end at total
     *_, calls = run
-    assert [c[:2] for c in calls] == [(0, 2), (1, 2), (2, 2)]
-    assert calls[0][2].startswith("Test #1")
+    assert [c[:3] for c in calls] == [
+        ("Reading the plan", 0, None),
+        ("Simulating", 0, 2), ("Simulating", 1, 2), ("Simulating", 2, 2),
+        ("Analysis", 0, 2), ("Analysis", 1, 2), ("Analysis", 2, 2),
+        ("Writing the run folder", 0, None),
+    ]
+    assert calls[1][3].startswith("#1 ") and calls[2][3].startswith("#4 ")
 
 
 def test_existing_folder_is_never_overwritten(run):

@@ -6,11 +6,11 @@ from __future__ import annotations
 import dataclasses
 import os
 import shutil
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import CampaignError
+from ..progress import Progress, prefixed
 
 
 @dataclass
@@ -34,7 +34,7 @@ def example_plan() -> Path:
         return Path(__file__).resolve().parents[2] / "plans" / "example.yaml"
 
 
-def run_demo(out_dir=None, progress: Callable[[str, int, int, str], None] | None = None,
+def run_demo(out_dir=None, progress: Progress | None = None,
              templates_dir=None, plan: Path | None = None) -> DemoOutput:
     """Run the example plan on the simulator and on the bench recordings, render both reports.
 
@@ -45,8 +45,10 @@ def run_demo(out_dir=None, progress: Callable[[str, int, int, str], None] | None
         each with its ``report.pdf``. ``runs/demo-<time>`` if absent.
     plan : path, optional
         The plan to run instead of the bundled example.
-    progress : callable(stage, done, total, label), optional
-        ``stage`` is ``'sim'``, ``'bench'``, ``'report sim'`` or ``'report bench'``.
+    progress : callable(stage, done, total, item), optional
+        Told the stages of the two runs and the two reports, each stage named after its
+        part: ``"sim run: Simulating"``, ``"bench report: Figures"`` (see
+        :mod:`campaign.progress`).
 
     Raises
     ------
@@ -67,18 +69,11 @@ def run_demo(out_dir=None, progress: Callable[[str, int, int, str], None] | None
     out = DemoOutput(folder, plan)
     try:
         for source in ("sim", "bench"):
-            def tick(done, total, label, stage=source):
-                if progress:
-                    progress(stage, done, total, label)
-
-            out.runs[source] = run_plan(plan, out=tmp / source, source=source, progress=tick)
+            out.runs[source] = run_plan(plan, out=tmp / source, source=source,
+                                        progress=prefixed(progress, f"{source} run: "))
         for source, summary in out.runs.items():
-            def tick(done, total, label, stage=f"report {source}"):
-                if progress:
-                    progress(stage, done, total, label)
-
             out.reports[source] = render_report(summary.folder, templates_dir=templates_dir,
-                                                progress=tick)
+                                                progress=prefixed(progress, f"{source} report: "))
         folder.parent.mkdir(parents=True, exist_ok=True)
         tmp.rename(folder)
     finally:

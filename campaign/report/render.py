@@ -19,11 +19,11 @@ import os
 import shutil
 import tempfile
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
+from ..progress import Progress, no_progress
 from .errors import ReportError
 from .formatting import fmt_expected, fmt_fixed, fmt_value
 
@@ -266,18 +266,26 @@ class LocalFetcher(_fetcher_base()):
 
 
 def write_pdf(html: str, base_dir: Path, out_pdf: Path, css: list[tuple[str, str]],
-              roots, fetcher: LocalFetcher | None = None) -> int:
-    """Lay out the HTML and write the PDF; returns the number of pages."""
+              roots, fetcher: LocalFetcher | None = None,
+              progress: Progress | None = None) -> int:
+    """Lay out the HTML and write the PDF; returns the number of pages.
+
+    ``progress`` is told the two stages, ``"Layout"`` and ``"Writing the PDF"``, neither
+    with a count (see :mod:`campaign.progress`).
+    """
     import logging
 
     from weasyprint import CSS, HTML
 
+    progress = progress or no_progress
+    progress("Layout", 0, None)
     fetcher = fetcher or LocalFetcher(roots)
     logging.getLogger("weasyprint").setLevel(logging.ERROR)
     sheets = [CSS(string=text, base_url=Path(folder).as_uri() + "/", url_fetcher=fetcher)
               for text, folder in css]
     doc = HTML(string=html, base_url=base_dir.resolve().as_uri() + "/",
                url_fetcher=fetcher).render(stylesheets=sheets)
+    progress("Writing the PDF", 0, None, f"{len(doc.pages)} pages")
     tmp = out_pdf.with_name(f".{out_pdf.name}.{os.getpid()}.tmp")
     try:
         doc.write_pdf(tmp)
@@ -291,19 +299,21 @@ def write_pdf(html: str, base_dir: Path, out_pdf: Path, css: list[tuple[str, str
 # ------------------------------------------------------------------- figures
 
 
-def make_figures(jobs, folder: Path, progress: Callable | None = None, workers: int | None = None):
+def make_figures(jobs, folder: Path, progress: Progress | None = None,
+                 workers: int | None = None):
     """Make every figure and save it as ``fig-NN.svg`` in ``folder``.
 
     With more than one CPU the figures are made by forked worker processes (they inherit
-    the data; nothing is pickled but the job's index).
+    the data; nothing is pickled but the job's index). ``progress`` is told the stage
+    ``"Figures"``, one call per figure made (see :mod:`campaign.progress`).
     """
     from .style import save_svg
 
+    progress = progress or no_progress
     folder.mkdir(parents=True, exist_ok=True)
     total = len(jobs)
     assign_files(jobs, folder)
-    if progress:
-        progress(0, total, "figures")
+    progress("Figures", 0, total)
     if workers is None:
         workers = max(1, min((os.cpu_count() or 1) - 1, 4))
     if workers > 1 and total > 4 and hasattr(os, "fork"):
@@ -311,8 +321,7 @@ def make_figures(jobs, folder: Path, progress: Callable | None = None, workers: 
         return
     for i, job in enumerate(jobs, start=1):
         save_svg(job.make(), folder / f"fig-{i:02d}.svg")
-        if progress:
-            progress(i, total, job.caption)
+        progress("Figures", i, total, job.caption)
 
 
 def assign_files(jobs, folder: Path) -> None:
@@ -345,8 +354,7 @@ def _make_parallel(jobs, folder, progress, workers):
             for fut in as_completed(futures):
                 i = fut.result()
                 done += 1
-                if progress:
-                    progress(done, len(jobs), jobs[i].caption)
+                progress("Figures", done, len(jobs), jobs[i].caption)
     finally:
         _JOBS = []
 
@@ -355,7 +363,7 @@ def _make_parallel(jobs, folder, progress, workers):
 
 
 def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = False,
-                  progress: Callable[[int, int, str], None] | None = None) -> ReportOutput:
+                  progress: Progress | None = None) -> ReportOutput:
     """Render a run folder into a PDF report.
 
     Parameters
@@ -368,8 +376,9 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
         A folder of templates and stylesheets that replace the defaults of the same name.
     keep_html : bool
         Keep the intermediate HTML (``<pdf>.html``) and its figures (``<pdf stem>_files/``).
-    progress : callable(done, total, label), optional
-        Called while the figures are made.
+    progress : callable(stage, done, total, item), optional
+        Told each stage: reading the run, the analysis, the HTML, each figure, the layout,
+        writing the PDF (see :mod:`campaign.progress`).
 
     Returns
     -------
@@ -386,6 +395,8 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     from .run import load_run
 
     t0 = time.perf_counter()
+    progress = progress or no_progress
+    progress("Reading the run", 0, None, str(run_dir))
     run = load_run(run_dir)
     dirs = search_path(templates_dir)
     env = environment(dirs)
@@ -399,6 +410,7 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     observations = {n: run.result(n).get("observations") or [] for n in run.test_numbers}
     disc_path, _ = ensure_discussion(run.folder, plan, tests, observations, run.source)
     discussion = parse_discussion(disc_path, run.test_numbers)
+    progress("Analysis", 0, None)
     context, jobs = build_context(run, discussion)
     css = stylesheets(env)
 
@@ -414,6 +426,7 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
         assets = base / f"{out_pdf.stem}_files"
     try:
         assign_files(jobs, assets)
+        progress("HTML", 0, None)
         html = render_with_contents(env, "report.html.j2", context)  # template errors first
         make_figures(jobs, assets, progress)
         html_path = None
@@ -421,7 +434,7 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
             html_path = out_pdf.with_suffix(".html")
             html_path.write_text(_with_styles(html, css), encoding="utf-8")
         fetcher = LocalFetcher([run.folder, assets, *dirs])
-        pages = write_pdf(html, base, out_pdf, css, None, fetcher)
+        pages = write_pdf(html, base, out_pdf, css, None, fetcher, progress)
     finally:
         if cleanup:
             shutil.rmtree(cleanup, ignore_errors=True)

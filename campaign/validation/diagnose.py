@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..plan.schema import Plan
+from ..progress import Progress, no_progress
 from . import hypotheses as hyp
 from .fit import (
     Dataset,
@@ -90,7 +90,7 @@ def diagnose(
     traces: dict,
     tests=None,
     library=hyp.LIBRARY,
-    progress: Callable[[int, int, str], None] | None = None,
+    progress: Progress | None = None,
     max_causes: int = 3,
     workers: int | None = None,
 ) -> Diagnosis:
@@ -106,13 +106,17 @@ def diagnose(
         Tests to use; all the traces' if absent.
     library : sequence of Hypothesis
         The hypotheses to try.
-    progress : callable(done, total, label), optional
+    progress : callable(stage, done, total, item), optional
+        Told the baseline, each round's hypotheses as they are fitted, the joint refit and
+        the uncertainty (see :mod:`campaign.progress`).
     max_causes : int
         At most this many causes are selected.
     workers : int, optional
         Processes fitting hypotheses side by side (the machine's cores if absent; 1 to fit
         in this process).
     """
+    progress = progress or no_progress
+    progress("Diagnosis: the plan's model", 0, None)
     ds = Dataset.build(plan, traces, tests)
     floor = noise_floor(ds)
     base_res = residuals(ds, plan)
@@ -127,7 +131,6 @@ def diagnose(
     bic = _bic(cost, n_eff, 0)
     k_total = 0
     remaining = list(library)
-    done, total = 0, len(remaining)
     workers = workers or min(os.cpu_count() or 1, 4)
     pool = _pool(workers) if workers > 1 else None
     try:
@@ -136,12 +139,12 @@ def diagnose(
                 break  # nothing left that the noise does not explain
             jobs = [(ds, current, h.name, rnd, cost, bic, k_total, n_eff, floor) for h in remaining]
             round_trials = []
+            stage = f"Diagnosis round {rnd}: hypotheses"
+            progress(stage, 0, len(jobs))
             results = pool.imap_unordered(_try_job, jobs) if pool else map(_try_job, jobs)
             for t in results:
-                done += 1
                 round_trials.append(t)
-                if progress is not None:
-                    progress(done, total, f"round {rnd}: {t.name}")
+                progress(stage, len(round_trials), len(jobs), t.name)
             round_trials.sort(key=lambda t: [h.name for h in remaining].index(t.name))
             trials += round_trials
             keep = [t for t in round_trials if t.kept]
@@ -156,6 +159,8 @@ def diagnose(
             if len(selected) > 1:
                 # the causes found so far, refitted together: the first one's values were
                 # fitted without the second and took some of its effect
+                progress(f"Diagnosis round {rnd}: causes refitted together", 0, None,
+                         ", ".join(selected))
                 selected, joint_unc, cost = _refit(ds, plan, selected)
                 for name, unc in joint_unc.items():
                     uncertainty[name] = {k: max(v, uncertainty[name].get(k, 0.0))
@@ -163,12 +168,12 @@ def diagnose(
                 bic = _bic(cost, n_eff, k_total)
             current = hyp.apply_all(plan, selected)
             remaining = [r for r in remaining if r.name != best.name]
-            total = done + len(remaining)
     finally:
         if pool is not None:
             pool.close()
             pool.join()
     if selected:
+        progress("Diagnosis: uncertainty", 0, None, ", ".join(selected))
         # what the replay's own conditions leave uncertain: the alignment (half a sample)
         # and the initial power (the transducer's accuracy): refit under each
         for name, sys in _systematic(ds, plan, selected, traces).items():
@@ -176,8 +181,6 @@ def diagnose(
                 u = uncertainty[name].get(k)
                 if u is not None and np.isfinite(u):
                     uncertainty[name][k] = float(np.hypot(u, v))
-    if progress is not None:
-        progress(total, total, "done")
     ext_res = residuals(ds, current)
     warnings = [w for t in trials if t.kept and t.name in selected for w in t.warnings]
     if selected:

@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -23,6 +22,7 @@ from ..analysis.results import analyse_test
 from ..errors import CampaignError
 from ..plan import load_plan
 from ..plan.schema import Plan
+from ..progress import Progress, no_progress
 from . import hypotheses as hyp
 from .compare import compare_signal
 from .diagnose import Diagnosis, diagnose
@@ -215,7 +215,7 @@ def validate_run(
     run_dir: str | Path,
     tests=None,
     write_plan: str | Path | None = None,
-    progress: Callable[[int, int, str], None] | None = None,
+    progress: Progress | None = None,
     workers: int | None = None,
 ) -> dict:
     """Validate the plan's model against a bench run; write ``validation.json``.
@@ -228,6 +228,9 @@ def validate_run(
         The tests to use (all the run's if absent).
     write_plan : path, optional
         Write the plan with the fitted extensions switched on there (must not exist).
+    progress : callable(stage, done, total, item), optional
+        Told each stage: reading the run, the diagnosis' rounds and hypotheses, the replays,
+        the calibration, the comparisons, writing (see :mod:`campaign.progress`).
 
     Returns
     -------
@@ -235,6 +238,8 @@ def validate_run(
         What ``validation.json`` holds.
     """
     run_dir = Path(run_dir)
+    progress = progress or no_progress
+    progress("Reading the run", 0, None, str(run_dir))
     plan, manifest, traces = read_run(run_dir)
     if manifest.get("source") != "bench":
         raise ValidationError(f"{run_dir}: a {manifest.get('source')} run; validation needs a "
@@ -250,9 +255,14 @@ def validate_run(
     numbers = sorted(traces)
 
     diag: Diagnosis = diagnose(plan, traces, numbers, progress=progress, workers=workers)
+    progress("Replays", 0, 3, "the plan's model")
     base_sims = {n: replay(plan, plan.test(n), traces[n]) for n in numbers}
+    progress("Replays", 1, 3, "the extended model")
     ext_sims = {n: replay(diag.plan, diag.plan.test(n), traces[n]) for n in numbers}
+    progress("Replays", 2, 3, "the classical model")
     classical = {n: replay(plan, plan.test(n), traces[n], turbine_model="ieee") for n in numbers}
+    progress("Replays", 3, 3)
+    progress("Calibration", 0, None)
     calibration = calibrate(diag.plan, traces, numbers)
 
     causes = []
@@ -265,7 +275,8 @@ def validate_run(
             "signature": hyp.BY_NAME[name].signature,
         })
     nrmse, gain, comparison, figures = {}, {}, {}, {}
-    for n in numbers:
+    for i, n in enumerate(numbers):
+        progress("Comparison", i, len(numbers), f"#{n}")
         test = plan.test(n)
         nrmse[str(n)] = {}
         gain[str(n)] = {}
@@ -282,6 +293,7 @@ def validate_run(
             "measured": analyse_test(plan, test, traces[n].time_s, traces[n].signals).to_dict()["figures"],
             "baseline": analyse_test(plan, test, base_sims[n].time_s, base_sims[n].signals).to_dict()["figures"],
         }
+    progress("Comparison", len(numbers), len(numbers))
     findings = _findings(diag, causes, nrmse)
     result = {
         "run": str(run_dir),
@@ -307,6 +319,7 @@ def validate_run(
         "figures": figures,
     }
     result = _jsonable(result)
+    progress("Writing", 0, None, str(run_dir / "validation.json"))
     _write_overlays(run_dir, numbers, traces, base_sims, ext_sims, classical)
     tmp = run_dir / f".validation.json.partial-{os.getpid()}"
     tmp.write_text(json.dumps(result, indent=1) + "\n")

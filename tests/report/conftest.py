@@ -81,7 +81,8 @@ def trimmed_report(trimmed_run, tmp_path_factory):
 
     seen = []
     out = render_report(trimmed_run, keep_html=True,
-                        progress=lambda done, total, label: seen.append((done, total)))
+                        progress=lambda stage, done, total, item="": seen.append(
+                            (stage, done, total)))
     pages = [p.extract_text() or "" for p in PdfReader(out.pdf).pages]
     return {"out": out, "pages": pages, "progress": seen, "run": trimmed_run}
 

@@ -82,8 +82,11 @@ def test_figure_count_is_what_the_run_implies(trimmed_report):
     # every caption is numbered and listed in the table of illustrations
     lof = " ".join(norm(pages[i]) for i in contents_pages([norm(x) for x in pages]))
     assert f"Figure {want}: " in lof and f"Figure {want + 1}: " not in lof
-    # the progress callback saw every figure
-    assert trimmed_report["progress"][-1] == (want, want)
+    # the progress callback saw every figure, and the stages in their order
+    seen = trimmed_report["progress"]
+    assert [s for s, done, _ in seen if done == 0] == [
+        "Reading the run", "Analysis", "HTML", "Figures", "Layout", "Writing the PDF"]
+    assert [(d, t) for s, d, t in seen if s == "Figures"] == [(i, want) for i in range(want + 1)]
 
 
 def test_actual_results_tables_carry_the_numbers_of_results_json(trimmed_report):
