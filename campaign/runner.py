@@ -154,9 +154,10 @@ def import_plan(
 
 
 def _analyse(plan: Plan, traces: dict, progress: Progress | None = None) -> dict:
+    progress = progress or no_progress
+    progress("Analysis", 0, len(traces))
     from .analysis.results import analyse_test
 
-    progress = progress or no_progress
     out = {}
     for i, (number, tr) in enumerate(traces.items()):
         progress("Analysis", i, len(traces), f"#{number} {plan.test(number).title}")

@@ -1,10 +1,15 @@
 """The ``campaign`` command line through typer's ``CliRunner``: ``--json`` equals the library
-call; every bad input is exit code 2 and one line on stderr, never a traceback."""
+call; every bad input is exit code 2 and one line on stderr, never a traceback; an internal
+error is one line naming the file of its traceback and exit code 1; user text is never read as
+console markup; ``--help`` names its arguments and choices. (Under a real terminal:
+``test_terminal.py``; signals: ``test_cli_signals.py``.)"""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
+from pathlib import Path
 
 import pytest
 
@@ -19,17 +24,23 @@ from plan.cases import (
 )
 from typer.testing import CliRunner
 
+import campaign
 import campaign.cli
+import campaign.plan
+import campaign.report
+import campaign.report.demo
 import campaign.runner
+import campaign.validation.validate
 from campaign.cli import app, plan_summary
 from campaign.errors import PlanError
 from campaign.plan import load_plan
+from campaign.report import ReportOutput
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
 def invoke(*args: str):
-    result = CliRunner().invoke(app, [str(a) for a in args])
+    result = CliRunner().invoke(app, [str(a) for a in args], prog_name="campaign")
     result.out = ANSI.sub("", result.stdout)
     result.err = ANSI.sub("", result.stderr)
     return result
@@ -59,12 +70,19 @@ def test_plan_lists_the_tests():
     result = invoke("plan", EXAMPLE)
     assert result.exit_code == 0, result.output
     assert "Preparation data" in result.out
-    assert "Tests and initial conditions" in result.out
+    assert "Tests, their day and initial conditions" in result.out
     assert "Equation 1" in result.out  # Tw computed from the conduits
-    rows = {int(m[1]) for m in re.finditer(r"^\W+(\d+)\W", result.out, re.M)}
-    assert rows >= set(range(1, 17))
+    # one row per test with its day and amplitude (80 columns: CliRunner's output is no tty)
+    header = next(line for line in result.out.splitlines() if line.lstrip().startswith("#"))
+    assert header.split()[:3] == ["#", "day", "title"] and "amplitude" in header
+    table = result.out.split(header, 1)[1]
+    rows = {int(m[1]): int(m[2]) for m in re.finditer(r"^ *(\d+) +(\d+) ", table, re.M)}
     for t in plan_summary(EXAMPLE)["tests"]:
-        assert f"{t['stroke_pct_computed']:.1f}" in result.out
+        assert rows[t["number"]] == t["planned_day"]
+        row = re.search(rf"^ *{t['number']} .*$", table, re.M)[0]
+        assert t["amplitude"] in row and f"{t['stroke_pct_computed']:.1f}" in row
+    assert max(len(line) for line in result.out.splitlines()) <= 80
+    assert len(result.out.splitlines()) < 60  # 16 tests: not 118 lines of 4-character columns
 
 
 def test_plan_json_equals_the_library_call():
@@ -194,8 +212,11 @@ def test_run_bad_test_numbers(tests, message, tmp_path):
 
 
 def test_run_unknown_source(tmp_path):
+    # a usage error of typer's (exit 2), naming the choices
     result = invoke("run", short_plan(tmp_path), "--source", "lab", "--out", tmp_path / "out")
-    assert_user_error(result, "--source lab: unknown source; expected 'sim'")
+    assert result.exit_code == 2
+    assert "'lab' is not one of 'sim', 'bench'" in " ".join(result.err.replace("│", "").split())
+    assert "Traceback" not in result.output
     assert leftovers(tmp_path) == []
 
 
@@ -236,22 +257,272 @@ def test_demo_plan_is_the_bundled_example():
     assert bundled.read_bytes() == EXAMPLE.read_bytes()
 
 
-def test_demo_writes_a_run(tmp_path, monkeypatch):
-    # the bundled plan's 16 tests take seconds: run the demo on the short copy
-    monkeypatch.setattr(campaign.cli, "example_plan", lambda: short_plan(tmp_path))
-    out = tmp_path / "demo"
-    result = invoke("demo", "--out", out)
-    assert result.exit_code == 0, result.output
-    assert "Run folder" in result.out
-    for source in ("sim", "bench"):  # the simulated run and the run on the recordings
-        manifest = json.loads((out / source / "manifest.json").read_text())
-        assert manifest["source"] == source
-        assert [e["number"] for e in manifest["tests"]] == [1, 4]
-        assert sorted(p.name for p in (out / source / "tests").iterdir()) == ["1", "4"]
-    assert leftovers(tmp_path) == ["demo"]
-
-
 def test_demo_refuses_an_existing_folder(tmp_path, monkeypatch):
     monkeypatch.setattr(campaign.cli, "example_plan", lambda: short_plan(tmp_path))
     (tmp_path / "demo").mkdir()
     assert_user_error(invoke("demo", "--out", tmp_path / "demo"), "exists already")
+
+
+def test_demo_json_is_the_library_result(run_folder, tmp_path, monkeypatch):
+    # the demo's own run is test_terminal.py's; here its result, printed as JSON
+    plan_path, out, _ = run_folder
+    summary = campaign.runner.run_plan(plan_path, out=tmp_path / "sim", tests=[4])
+    report = ReportOutput(tmp_path / "sim" / "report.pdf", None, tmp_path / "sim" / "d.md", 9, 7,
+                          1.5)
+    demo = campaign.report.demo.DemoOutput(tmp_path, plan_path, {"sim": summary},
+                                           {"sim": report})
+    monkeypatch.setattr(campaign.report.demo, "run_demo", lambda *a, **k: demo)
+    result = invoke("demo", "--json")
+    assert result.exit_code == 0, result.output
+    printed = json.loads(result.stdout)
+    assert printed == json.loads(json.dumps(campaign.cli.demo_json(demo)))
+    assert printed["runs"]["sim"] == json.loads(json.dumps(campaign.cli.run_json(summary)))
+    assert printed["reports"]["sim"]["pages"] == 9
+    assert printed["reports"]["sim"]["pdf"] == str(tmp_path / "sim" / "report.pdf")
+
+
+# ----------------------------------------------------------------- the progress protocol
+
+
+def record_progress(monkeypatch) -> list:
+    """Record every call the library makes to the command line's progress callback."""
+    calls = []
+    real = campaign.cli.ProgressLine.__call__
+
+    def record(self, stage, done, total, item=""):
+        calls.append((stage, done, total, item))
+        real(self, stage, done, total, item)
+
+    monkeypatch.setattr(campaign.cli.ProgressLine, "__call__", record)
+    return calls
+
+
+def assert_protocol(calls) -> list[str]:
+    """campaign.progress: a stage starts at 0 with its total, keeps it, counts up to it (a
+    stage without a count stays at 0); returns the stages in their order."""
+    stages = []
+    for stage, done, total, item in calls:
+        assert isinstance(item, str)
+        if not stages or stages[-1][0] != stage:
+            assert done == 0, (stage, done, total)
+            stages.append((stage, total, []))
+        assert total == stages[-1][1], (stage, total)
+        stages[-1][2].append(done)
+    for stage, total, dones in stages:
+        assert dones == sorted(dones), stage
+        if total is None:
+            assert set(dones) == {0}, stage
+        else:
+            assert dones[-1] == total, (stage, dones)
+    return [stage for stage, _, _ in stages]
+
+
+def test_run_progress_and_json(tmp_path, monkeypatch):
+    calls = record_progress(monkeypatch)
+    result = invoke("run", short_plan(tmp_path), "--tests", "1,4", "--out", tmp_path / "o",
+                    "--json")
+    assert result.exit_code == 0, result.output
+    assert result.stderr == ""  # stderr is not a terminal: no progress drawn
+    assert assert_protocol(calls) == ["Loading campaign", "Reading the plan", "Simulating",
+                                      "Analysis", "Writing the run folder"]
+    assert [c[3] for c in calls if c[0] == "Simulating" and c[1] < 2] == [
+        "#1 Negative frequency step, power feedback", "#4 Load step +5 %, gate feedback"]
+    results = json.loads((tmp_path / "o" / "results.json").read_text())
+    assert json.loads(result.stdout)["tests"] == results["tests"]
+
+
+# ----------------------------------------------------------------- validate
+
+
+@pytest.fixture(scope="module")
+def bench_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("cli-bench")
+    plan_path = short_plan(folder, numbers=(1, 4))
+    result = invoke("run", plan_path, "--source", "bench", "--tests", "1", "--out",
+                    folder / "bench")
+    assert result.exit_code == 0, result.output
+    return folder / "bench"
+
+
+def test_validate_json_equals_the_library_call(bench_run, monkeypatch):
+    calls = record_progress(monkeypatch)
+    returned = []
+    real = campaign.validation.validate.validate_run
+
+    def validate_run(*args, **kwargs):
+        returned.append(real(*args, **kwargs))
+        return returned[-1]
+
+    monkeypatch.setattr(campaign.validation.validate, "validate_run", validate_run)
+    result = invoke("validate", bench_run, "--json")
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout) == json.loads(json.dumps(returned[0]))
+    assert json.loads(result.stdout) == json.loads((bench_run / "validation.json").read_text())
+    stages = assert_protocol(calls)
+    assert stages[:3] == ["Loading campaign", "Reading the run", "Diagnosis: the plan's model"]
+    assert stages[-4:] == ["Replays", "Calibration", "Comparison", "Writing"]
+    assert [c[3] for c in calls if c[0] == "Replays"] == [
+        "the plan's model", "the extended model", "the classical model", ""]
+
+
+# ----------------------------------------------------------------- report
+
+
+def test_report_json_equals_the_library_call(run_folder, monkeypatch):
+    _, out, _ = run_folder
+    calls = record_progress(monkeypatch)
+    returned = []
+    real = campaign.report.render_report
+
+    def render_report(*args, **kwargs):
+        returned.append(real(*args, **kwargs))
+        return returned[-1]
+
+    monkeypatch.setattr(campaign.report, "render_report", render_report)
+    result = invoke("report", out, "--out", out / "r.pdf", "--json")
+    assert result.exit_code == 0, result.output
+    printed = json.loads(result.stdout)
+    assert printed == {k: str(v) if isinstance(v, Path) else v
+                       for k, v in dataclasses.asdict(returned[0]).items()}
+    assert printed["pdf"] == str(out / "r.pdf") and (out / "r.pdf").is_file()
+    assert assert_protocol(calls) == ["Loading campaign", "Reading the run", "Analysis", "HTML",
+                                      "Figures", "Layout", "Writing the PDF"]
+    assert [c[2] for c in calls if c[0] == "Figures"][0] == printed["figures"]
+
+
+def test_planning_json_equals_the_library_call(tmp_path, monkeypatch):
+    returned = []
+    real = campaign.report.render_planning
+
+    def render_planning(*args, **kwargs):
+        returned.append(real(*args, **kwargs))
+        return returned[-1]
+
+    monkeypatch.setattr(campaign.report, "render_planning", render_planning)
+    result = invoke("plan", short_plan(tmp_path), "--print", tmp_path / "p.pdf", "--json")
+    assert result.exit_code == 0, result.output
+    printed = json.loads(result.stdout)
+    assert printed["pdf"] == str(tmp_path / "p.pdf") and printed["pages"] == returned[0].pages
+    assert printed["seconds"] == returned[0].seconds
+
+
+# ----------------------------------------------------------------- --help, --version
+
+
+def test_version():
+    result = invoke("--version")
+    assert result.exit_code == 0
+    assert result.stdout == f"campaign {campaign.__version__}\n"
+
+
+@pytest.mark.parametrize("command, names", [
+    ("plan", ["Usage: campaign plan [OPTIONS] PLAN [PDF]", "--print", "DIR"]),
+    ("run", ["Usage: campaign run [OPTIONS] PLAN", "<sim|bench>", "RUN_DIR", "N,N..."]),
+    ("validate", ["Usage: campaign validate [OPTIONS] RUN_DIR", "--write-plan", "PLAN"]),
+    ("report", ["Usage: campaign report [OPTIONS] RUN_DIR", "PDF", "--json"]),
+    ("demo", ["Usage: campaign demo [OPTIONS]", "DIR", "--json"]),
+])
+def test_help_names_arguments_choices_and_flags(command, names):
+    result = invoke(command, "--help")
+    assert result.exit_code == 0
+    for name in names:
+        assert name in result.out, (name, result.out)
+    assert "<bool>" not in result.out  # flags are flags
+    assert "{" not in result.out  # PLAN, not {plan}
+    assert "--json" in result.out  # every command prints its result as JSON on request
+
+
+def test_main_help_lists_version_not_bool():
+    result = invoke("--help")
+    assert result.exit_code == 0
+    assert "--version" in result.out and "<bool>" not in result.out
+
+
+# ----------------------------------------------------------------- user text is not markup
+
+
+MARKUP = ["[/]", "[red]a[/blue]", "[bold]x[/]"]
+
+
+def markup_plan(data: dict) -> None:
+    data["campaign"]["title"] = "Campaign [/] of [red]a[/blue]"
+    data["campaign"]["unit"] = "Unit [/]"
+    data["tests"][0]["title"] = "Step [red]a[/blue] [/]"
+    data["tests"][0]["anticipated"][0]["text"] = "Power [bold]x[/] rises."
+
+
+def test_markup_in_the_plan_is_printed_as_text(tmp_path):
+    plan_path = short_plan(tmp_path, change=markup_plan)
+    result = invoke("plan", plan_path)
+    assert result.exit_code == 0, result.output
+    text = result.out
+    assert "Campaign [/] of [red]a[/blue]" in text and "Unit [/]" in text
+    assert "[red]a[/blue]" in text.split("Step", 1)[1]
+    out = tmp_path / "run [red]a[/blue] [/]"
+    result = invoke("run", plan_path, "--tests", "1", "--out", out)
+    assert result.exit_code == 0, result.output
+    assert "Power [bold]x[/] rises." in " ".join(result.out.split())
+    assert f"Run folder: {out}" in result.out.replace("\n", "")
+
+
+def test_markup_in_report_paths_is_printed_as_text(tmp_path, monkeypatch):
+    pdf = tmp_path / "[red]a[/blue]" / "r[/].pdf"
+    done = ReportOutput(pdf, pdf.with_suffix(".html"), tmp_path / "[/]discussion.md", 3, 2, 1.0)
+    monkeypatch.setattr(campaign.report, "render_report", lambda *a, **k: done)
+    result = invoke("report", tmp_path, "--out", pdf)
+    assert result.exit_code == 0, result.output
+    text = result.out.replace("\n", "")
+    assert f"Report: {pdf} (3 pages, 2 figures, 1.0 s)" in text
+    assert f"Discussion: {tmp_path / '[/]discussion.md'}" in text
+
+
+def test_markup_in_an_error_is_printed_as_text(tmp_path):
+    missing = tmp_path / "[red]a[/blue]" / "[/].yaml"
+    assert_user_error(invoke("plan", missing), str(missing))
+
+
+# ----------------------------------------------------------------- internal errors
+
+
+def test_internal_error_is_one_line_naming_its_traceback(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+
+    def broken(path):
+        raise RuntimeError("boom [/] in the loader")
+
+    monkeypatch.setattr(campaign.plan, "load_plan", broken)
+    result = invoke("plan", EXAMPLE)
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    lines = result.err.splitlines()
+    assert len(lines) == 1, result.err
+    m = re.fullmatch(r"internal error: RuntimeError: boom \[/\] in the loader \(a bug in "
+                     r"campaign; the traceback is in (.+)\)", lines[0])
+    assert m, lines[0]
+    written = Path(m[1])
+    assert written.parent == tmp_path / "state" / "campaign" / "log"
+    text = written.read_text()
+    assert "Traceback (most recent call last)" in text and "in broken" in text
+    assert text.rstrip().endswith("RuntimeError: boom [/] in the loader")
+
+
+def test_internal_error_traceback_falls_back_to_the_temporary_folder(tmp_path, monkeypatch):
+    (tmp_path / "state").write_text("a file, not a folder")
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    monkeypatch.setattr(campaign.plan, "load_plan", lambda p: 1 / 0)
+    result = invoke("plan", EXAMPLE)
+    assert result.exit_code == 1
+    line = result.err.strip()
+    assert line.startswith("internal error: ZeroDivisionError: division by zero")
+    assert f"the traceback is in {tmp_path}/internal-error-" in line
+
+
+def test_keyboard_interrupt_is_one_line_and_exit_130(monkeypatch):
+    def interrupted(path):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(campaign.plan, "load_plan", interrupted)
+    result = invoke("plan", EXAMPLE)
+    assert result.exit_code == 130
+    assert result.err == "interrupted\n"

@@ -120,7 +120,7 @@ def test_progress_reports_each_stage(run):
     assert [c[:3] for c in calls] == [
         ("Reading the plan", 0, None),
         ("Simulating", 0, 2), ("Simulating", 1, 2), ("Simulating", 2, 2),
-        ("Analysis", 0, 2), ("Analysis", 1, 2), ("Analysis", 2, 2),
+        ("Analysis", 0, 2), ("Analysis", 0, 2), ("Analysis", 1, 2), ("Analysis", 2, 2),
         ("Writing the run folder", 0, None),
     ]
     assert calls[1][3].startswith("#1 ") and calls[2][3].startswith("#4 ")
