@@ -174,15 +174,8 @@ def _outcome():
         except KeyboardInterrupt:
             _say("interrupted")
             raise typer.Exit(130) from None
-        except TyperException:
+        except (typer.Exit, typer.Abort, TyperException):
             raise  # typer's own exits and usage errors
-        except BrokenPipeError:
-            # the reader of stdout went away (`campaign plan P --json | head`): nothing to say
-            try:
-                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            except (OSError, ValueError, AttributeError):
-                pass
-            raise typer.Exit(141) from None
         except Exception as exc:
             path = traceback_file(exc)
             message = (str(exc).strip().splitlines() or [""])[0]
@@ -251,7 +244,7 @@ class ProgressLine:
     def __init__(self, first_stage: str = "Loading campaign"):
         width = err_console.width
         bar = max(8, min(24, width // 4))
-        gaps = 2 * 3  # padding between the four columns
+        gaps = 3  # one space between the four columns
         stage = max(10, width - 1 - bar - _CountColumn.WIDTH - _ClockColumn.WIDTH - gaps)
         self.first_stage = first_stage
         self.progress = Progress(

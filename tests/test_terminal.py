@@ -9,15 +9,19 @@ run and ``report`` the ``run``'s folder, so that each command runs once.
 
 from __future__ import annotations
 
+import io
 import json
 import re
+import time
 
 import pytest
 from plan.cases import leftovers, short_plan
 from rich.cells import cell_len
-from terminal import run_in_terminal
+from rich.console import Console
+from terminal import Drawn, run_in_terminal
 
-from campaign.cli import plan_summary
+import campaign.cli
+from campaign.cli import plan_summary, render_plan, render_run, render_validation
 
 COLUMNS = 80
 IDENTIFIER = re.compile(r"[\w./-]*_[\w./-]*")
@@ -41,6 +45,7 @@ def assert_drawn_at_80(drawn, known: set[str]) -> None:
     assert not pieces, (pieces, "\n".join(drawn.lines))
     for frame in drawn.progress:
         assert "None" not in frame, frame  # 0/None: a total not told before the bar started
+    assert len({cell_len(f) for f in drawn.progress}) <= 1  # a fixed-width line
     clocks = drawn.clocks()
     assert clocks == sorted(clocks)  # one clock for the whole command
 
@@ -145,3 +150,73 @@ def test_validate_at_80_columns(demo):
     for n, signals in result["nrmse"].items():
         for sig in signals:
             assert any(re.match(rf"{n} +{sig} ", line) for line in drawn.lines), (n, sig)
+
+
+# ----------------------------------------------------------------- any width, in this process
+
+
+SYNTHETIC_VALIDATION = {
+    "run": "bench", "verdict": "extended", "extended_plan": "extended.yaml",
+    "findings": ["The plan's model misses TU_pelec in Test #1 by 2.6 % (NRMSE).",
+                 "Cause: servo_dead_time (dead_time_s = 0.3004 +/- 0.0016). The gate starts "
+                 "moving 0.38 s after the PID output in Tests #1 and #4."],
+    "warnings": ["opening_rate_pu_per_s: the tests used (#1, #4) do not identify it; a large "
+                 "negative frequency step would"],
+    "nrmse": {"1": {"TU_pelec": {"baseline": 0.026, "extended": 0.008}},
+              "4": {"freq_dev": {"baseline": 0.019, "extended": 0.0003}}},
+    "ranking": [
+        {"name": "surge_tank", "round": 1, "delta_bic": 392.0, "residual_share_removed": -0.32,
+         "cross_validation": "0/0", "kept": False,
+         "parameters": {"tunnel_water_starting_time_s": 1.0, "tank_filling_time_s": 3000.0}},
+        {"name": "servo_dead_time", "round": 1, "delta_bic": -2313.0,
+         "residual_share_removed": 0.91, "cross_validation": "2/2", "kept": True,
+         "parameters": {"dead_time_s": 0.3004}},
+        {"name": "turbine_characteristic", "round": 2, "delta_bic": -197.0,
+         "residual_share_removed": 0.64, "cross_validation": "2/2", "kept": True,
+         "parameters": {"flow_gain": 1.001, "power_gain": 1.001}},
+    ],
+}
+
+
+def printed(render, data, width: int) -> list[str]:
+    out = Console(file=io.StringIO(), width=width, color_system=None)
+    render(data, out)
+    return out.file.getvalue().splitlines()
+
+
+@pytest.mark.parametrize("width", [60, 80, 100, 140])
+def test_tables_fit_the_width_without_breaking_identifiers(width, sim_run, workdir):
+    folder, _ = sim_run
+    results = json.loads((folder / "results.json").read_text())
+    run = {"folder": "sim", "tests": results["tests"], "skipped": [2]}
+    summary = plan_summary(workdir / "short.yaml")
+    for render, data, known in [
+        (render_plan, summary, identifiers(json.dumps(summary))),
+        (render_run, run, run_identifiers(folder)[0]),
+        (render_validation, SYNTHETIC_VALIDATION, identifiers(json.dumps(SYNTHETIC_VALIDATION))),
+    ]:
+        lines = printed(render, data, width)
+        assert max(cell_len(line) for line in lines) <= width, (render.__name__, lines)
+        assert not identifiers(*lines) - known, (render.__name__, "\n".join(lines))
+    lines = printed(render_validation, SYNTHETIC_VALIDATION, width)
+    assert any("tunnel_water_starting_time_s=1" in line for line in lines)
+    assert any("dead_time_s=0.3004" in line for line in lines)
+
+
+@pytest.mark.parametrize("width", [40, 80, 132])
+def test_progress_line_has_a_fixed_width(width, monkeypatch):
+    term = Console(file=io.StringIO(), width=width, force_terminal=True, color_system="standard")
+    monkeypatch.setattr(campaign.cli, "err_console", term)
+    with campaign.cli.ProgressLine() as bar:
+        for stage, done, total, item in [
+            ("Figures", 0, 3, ""), ("Figures", 1, 3, "Test #1. A caption [/] " * 6),
+            ("Layout", 0, None, ""), ("Writing the PDF", 0, None, "24 pages"),
+        ]:
+            bar(stage, done, total, item)
+            time.sleep(0.3)
+    frames = Drawn(0, term.file.getvalue(), 1.2).progress
+    assert {cell_len(f) for f in frames} == {width - 1}  # the same width in every stage
+    text = "\n".join(frames)
+    assert "1/3" in text and "…" in text  # the long caption cut, not wrapped
+    if width >= 80:
+        assert "Layout" in text and "Test #1. A caption [/]" in text
