@@ -201,7 +201,9 @@ def test_validation_keeps_the_earlier_one_and_marks_reports_stale(run):
     rf.record_report(run, run / "report.pdf", None)
     first = _fake_validation(run, [1, 4])
     assert first["replaced"] is None
-    assert first["stale_reports"] == ["report.pdf is now stale (validation.json changed)"]
+    assert len(first["stale_reports"]) == 1
+    assert first["stale_reports"][0].startswith("report.pdf (made ")
+    assert first["stale_reports"][0].endswith("does not show this validation; render it again")
     second = _fake_validation(run, [1])
     assert second["replaced"].endswith("(tests #1, #4, verdict adequate, "
                                        f"{first['created']}) kept as validation-1.json")

@@ -12,7 +12,6 @@ import json
 import math
 import os
 import shutil
-from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
 
@@ -23,6 +22,7 @@ import yaml
 from ..analysis.results import analyse_test
 from ..errors import CampaignError
 from ..plan.schema import Plan
+from ..progress import Progress, no_progress
 from ..run_folder import (
     VALIDATION,
     keep_earlier_validation,
@@ -30,6 +30,7 @@ from ..run_folder import (
     now_iso,
     open_run,
     partial_name,
+    read_json,
     remove_stale_partials,
     sha256_file,
     update_manifest,
@@ -202,7 +203,7 @@ def validate_run(
     run_dir: str | Path,
     tests=None,
     write_plan: str | Path | None = None,
-    progress: Callable[[int, int, str], None] | None = None,
+    progress: Progress | None = None,
     workers: int | None = None,
 ) -> dict:
     """Validate the plan's model against a bench run; write ``validation.json``.
@@ -215,6 +216,9 @@ def validate_run(
         The tests to use (all the run's if absent).
     write_plan : path, optional
         Write the plan with the fitted extensions switched on there (must not exist).
+    progress : callable(stage, done, total, item), optional
+        Told each stage: reading the run, the diagnosis' rounds and hypotheses, the replays,
+        the calibration, the comparisons, writing (see :mod:`campaign.progress`).
 
     Returns
     -------
@@ -222,6 +226,8 @@ def validate_run(
         What ``validation.json`` holds.
     """
     run_dir = Path(run_dir)
+    progress = progress or no_progress
+    progress("Reading the run", 0, None, str(run_dir))
     run = open_run(run_dir, results=False)
     plan, manifest = run.plan, run.manifest
     traces = {e["number"]: run.trace(e["number"]) for e in manifest["tests"]}
@@ -239,9 +245,14 @@ def validate_run(
     numbers = sorted(traces)
 
     diag: Diagnosis = diagnose(plan, traces, numbers, progress=progress, workers=workers)
+    progress("Replays", 0, 3, "the plan's model")
     base_sims = {n: replay(plan, plan.test(n), traces[n]) for n in numbers}
+    progress("Replays", 1, 3, "the extended model")
     ext_sims = {n: replay(diag.plan, diag.plan.test(n), traces[n]) for n in numbers}
+    progress("Replays", 2, 3, "the classical model")
     classical = {n: replay(plan, plan.test(n), traces[n], turbine_model="ieee") for n in numbers}
+    progress("Replays", 3, 3)
+    progress("Calibration", 0, None)
     calibration = calibrate(diag.plan, traces, numbers)
 
     causes = []
@@ -254,7 +265,8 @@ def validate_run(
             "signature": hyp.BY_NAME[name].signature,
         })
     nrmse, gain, comparison, figures = {}, {}, {}, {}
-    for n in numbers:
+    for i, n in enumerate(numbers):
+        progress("Comparison", i, len(numbers), f"#{n}")
         test = plan.test(n)
         nrmse[str(n)] = {}
         gain[str(n)] = {}
@@ -271,6 +283,7 @@ def validate_run(
             "measured": analyse_test(plan, test, traces[n].time_s, traces[n].signals).to_dict()["figures"],
             "baseline": analyse_test(plan, test, base_sims[n].time_s, base_sims[n].signals).to_dict()["figures"],
         }
+    progress("Comparison", len(numbers), len(numbers))
     findings = _findings(diag, causes, nrmse)
     result = {
         "run": str(run_dir),
@@ -297,6 +310,7 @@ def validate_run(
         "figures": figures,
     }
     result = _jsonable(result)
+    progress("Writing", 0, None, str(run_dir / "validation.json"))
     _write_validation(run_dir, result, numbers, traces, base_sims, ext_sims, classical)
     if write_plan is not None:
         write_extended_plan(run_dir / "plan.yaml", diag.plan, write_plan)
@@ -338,6 +352,10 @@ def _write_validation(run_dir: Path, result: dict, numbers, traces, base, ext,
         tmp_dir.mkdir()
         _write_overlays(tmp_dir, numbers, traces, base, ext, classical)
         result["replaced"] = None
+        reports = read_json(run_dir / "manifest.json").get("reports") or []
+        result["stale_reports"] = [  # the new validation.json differs from what they show
+            f"{r.get('pdf')} (made {r.get('created', '?')}) does not show this validation; "
+            "render it again" for r in reports]
         text = json.dumps(result, indent=1) + "\n"
         tmp_json.write_text(text)
         result["replaced"] = keep_earlier_validation(run_dir)
@@ -356,7 +374,7 @@ def _write_validation(run_dir: Path, result: dict, numbers, traces, base, ext,
     update_manifest(run_dir, lambda m: m.update(
         validation={"file": VALIDATION, "sha256": sha, "created": result["created"],
                     "tests": numbers}))
-    result["stale_reports"] = mark_stale_reports(run_dir)
+    mark_stale_reports(run_dir)
 
 
 def _write_overlays(folder: Path, numbers, traces, base, ext, classical) -> None:

@@ -11,7 +11,7 @@ from campaign.report import ReportError, render_report
 
 def test_a_report_replaces_its_own_and_says_when_it_was_stale(tiny_run):
     first = render_report(tiny_run)
-    assert first.pdf == tiny_run / "report.pdf" and first.warnings == ()
+    assert first.pdf == tiny_run / "report.pdf" and first.warnings == []
     manifest = json.loads((tiny_run / "manifest.json").read_text())
     (entry,) = manifest["reports"]
     assert entry["pdf"] == "report.pdf" and entry["stale"] is False
