@@ -4,7 +4,6 @@ recordings, and both reports rendered (what a new user starts with)."""
 from __future__ import annotations
 
 import dataclasses
-import os
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -65,7 +64,11 @@ def run_demo(out_dir=None, progress: Progress | None = None,
                             "another --out")
     # everything is written under a hidden name and renamed at the end: a failure leaves
     # nothing behind
-    tmp = folder.with_name(f".{folder.name}.partial-{os.getpid()}")
+    from ..run_folder import partial_name, remove_stale_partials
+
+    if folder.parent.is_dir():
+        remove_stale_partials(folder.parent)  # of earlier demos killed hard
+    tmp = partial_name(folder)
     out = DemoOutput(folder, plan)
     try:
         for source in ("sim", "bench"):
