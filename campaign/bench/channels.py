@@ -248,7 +248,8 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
     -----
     Each channel becomes ``value * scale + offset`` in its unit, then per unit (see
     :func:`to_pu`). The disturbance instant in the file is ``recording.disturbance_time_s``,
-    else the COMTRADE trigger (when after the first sample), else the first departure of the
+    else the COMTRADE trigger (when within the record, after its first sample; otherwise a
+    note says where the trigger is and that it was not used), else the first departure of the
     injected signal (``freq_dev`` in open loop, ``gate`` for a gate ramp, ``Sim_pelec`` in
     closed loop) from its initial level by more than 5 sigmas of its noise (median and MAD
     of the first seconds; :func:`~campaign.bench.align.find_departure`). The file's time then
@@ -267,7 +268,8 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
     if rec is None:
         raise RecordingError(f"test #{test.number} has no recording in the plan")
     path = Path(plan_dir) / rec.file
-    raw = read_recording(path, rec.format, rec.time_channel)
+    raw = read_recording(path, rec.format, rec.time_channel,
+                         [ch.name for ch in rec.channels.values()], rec.encoding)
     notes = [f"read {path.name}: " + "; ".join(raw.notes)] if raw.notes else []
 
     missing = [(s, ch.name) for s, ch in rec.channels.items() if ch.name not in raw.channels]
@@ -283,6 +285,8 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
             + ", ".join(f"{name!r} ({s})" for s, name in missing)
             + f" not found; the file has: {', '.join(names)}"
             + (f" (did you mean {'; '.join(hints)})" if hints else "")
+            + (f" (names read as {raw.encoding}, the file is not UTF-8: give the recording's "
+               f"encoding if they look garbled)" if raw.encoding not in (None, "utf-8") else "")
         )
     values = {s: _channel_values(path, raw, plan, s, ch, notes) for s, ch in rec.channels.items()}
 
@@ -292,10 +296,18 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
     if rec.disturbance_time_s is not None:
         t_dist = float(rec.disturbance_time_s)
         notes.append(f"disturbance at {t_dist:.6g} s in the file (declared)")
-    elif raw.trigger_time_s is not None and raw.trigger_time_s > t[0] + 0.5 * step:
+    elif raw.trigger_time_s is not None and t[0] + 0.5 * step < raw.trigger_time_s < t[-1]:
         t_dist = float(raw.trigger_time_s)
         notes.append(f"disturbance at {t_dist:.6g} s in the file (COMTRADE trigger)")
     else:
+        if raw.trigger_time_s is not None:
+            where = ("before the record's first sample" if raw.trigger_time_s < t[0] - 0.5 * step
+                     else "at the record's first sample" if raw.trigger_time_s <= t[0] + 0.5 * step
+                     else "after the record's last sample")
+            notes.append(
+                f"COMTRADE trigger at {raw.trigger_time_s:.6g} s in the file, {where} "
+                f"({t[0]:.6g} s to {t[-1]:.6g} s): not the disturbance instant"
+            )
         signal = injected_signal(test)
         if signal not in values:
             raise RecordingError(
@@ -322,6 +334,7 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
             f"disturbance at {t_dist:.6g} s in the file, found where {signal} leaves its initial "
             f"level {dep.level:.6g} pu by more than {dep.threshold:.3g} pu "
             f"({DEPARTURE_K:g} x noise {dep.noise:.3g} pu)"
+            + (" instead of the COMTRADE trigger" if raw.trigger_time_s is not None else "")
         )
 
     aligned = t - t_dist + test.start_s

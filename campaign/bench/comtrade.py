@@ -1,8 +1,10 @@
 """COMTRADE recordings (IEEE C37.111-1991/1999/2013): a ``.cfg``/``.dat`` pair or a ``.cff``.
 
-The data are read by the `comtrade <https://pypi.org/project/comtrade/>`_ package, after a
-check of the ``.cfg``'s structure here (the package's own errors on a corrupt header are
-``int()`` failures without a line number, and it reads a short ``.dat`` silently as zeros).
+The data are read by the `comtrade <https://pypi.org/project/comtrade/>`_ package
+(``Comtrade.read`` on the decoded ``.cfg`` text and the ``.dat`` content), after a check of
+the ``.cfg``'s structure and of the data file's size here: the package's own errors on a
+corrupt header are ``int()`` failures without a line number, it reads a short ``.dat``
+silently as zeros, and it allocates the declared sample count before reading.
 
 What the package does, and what this module adds:
 
@@ -17,42 +19,92 @@ What the package does, and what this module adds:
 * trigger: the difference of the cfg's trigger and start timestamps (``trigger_time``),
   placed on the file's time base.
 * ASCII, BINARY, BINARY32 and FLOAT32 data files; status (digital) channels are not read.
+
+What real recorders write and this module reads, with a note in the recording's ``notes``:
+
+* a revision year that is none of 1991, 1999, 2001, 2013 (``1997``, ``2000``, ``0``...):
+  the 1999 layout (the year field only exists since 1999), as the package reads it too,
+  the time multiplier included;
+* text that is not UTF-8 (a cp1251 or GBK ``.cfg``): decoded in the encoding under which the
+  plan's channel names are found, or the recording's ``encoding``
+  (:func:`~campaign.bench.recording.decode_text`);
+* one odd channel among many (multiplier ``a = 0``, two channels of one name, secondary
+  values without a ratio): left out when the plan does not map it, an error when it does;
+* a sample-rate list padded with empty segments (the last sample number repeated), blank
+  lines or a trailing comma in an ASCII ``.dat``, time stamps without a fraction of a
+  second, a malformed or impossible time stamp (no trigger then), a data file longer than
+  the cfg declares.
 """
 
 from __future__ import annotations
 
+import datetime as _dt
 import math
 import re
-from dataclasses import dataclass
+import warnings
+from collections.abc import Collection
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import RecordingError
-from .recording import RawRecording, check_file, check_names, check_time, describe_content
+from .recording import (
+    RawRecording,
+    check_file,
+    check_time,
+    decode_text,
+    describe_content,
+    duplicated,
+)
 
 REVISIONS = ("1991", "1999", "2001", "2013")
 DATA_FORMATS = {"ASCII": 0, "BINARY": 2, "BINARY32": 4, "FLOAT32": 4}
 """Data file formats and the bytes of one analog value (0: text)."""
+MAX_CFG_BYTES = 64 * 2**20
+"""A ``.cfg`` larger than this is not one (a cfg of 10 000 channels is about 1 MB)."""
 
 _COUNTS = re.compile(r"^\s*(\d+)\s*,\s*(\d+)\s*A\s*,\s*(\d+)\s*D\s*$", re.IGNORECASE)
 _TIMESTAMP = re.compile(
-    r"^\s*\d{1,2}/\d{1,2}/\d{2,4}\s*,\s*\d{1,2}:\d{2}:\d{1,2}(?:\.\d{1,12})?\s*$"
+    r"^\s*(\d{1,2})/(\d{1,2})/(\d{1,4})\s*,\s*(\d{1,2}):(\d{1,2}):(\d{1,2})(\.\d{0,12})?\s*$"
 )
-_CFF_SECTION = re.compile(rb"(?im)^---\s*file type:\s*([a-z]+)[^\n]*---\s*$")
+_CFF_HEADER = re.compile(
+    rb"(?im)^[ \t]*---[ \t]*file type:[ \t]*([a-z]+)(?:[ \t]+([a-z0-9]+)(?:[ \t]*:[ \t]*(\d+))?)?"
+    rb"[ \t]*---[ \t]*\r?$"
+)
 
 
 @dataclass(frozen=True)
 class CfgLayout:
-    """The structure of a ``.cfg``, as checked by :func:`check_cfg`."""
+    """The structure of a ``.cfg``, as checked by :func:`check_cfg`.
+
+    Attributes
+    ----------
+    rev_year : str
+        The revision year as the file says it.
+    layout : str
+        The revision whose layout is read (``'1999'`` for a year no standard has).
+    sample_rates : list of (float, int)
+        ``(rate_hz, last sample number)`` of each non-empty segment.
+    has_timestamps : bool
+        Both time stamps are there and valid: the trigger can be taken from them.
+    package_text : str
+        The cfg as given to the ``comtrade`` package (revision year, time stamps and
+        trailing lines made readable for it).
+    notes : list of str
+        What was read other than the standard says.
+    """
 
     rev_year: str
+    layout: str
     analog_count: int
     status_count: int
     sample_rates: list[tuple[float, int]]
     total_samples: int
     data_format: str
     has_timestamps: bool
+    package_text: str = ""
+    notes: list[str] = field(default_factory=list)
 
 
 def comtrade_files(path: Path) -> tuple[Path, Path | None]:
@@ -76,6 +128,50 @@ def _fail(path: Path, line_no: int, text: str) -> RecordingError:
     return RecordingError(f"{path}: corrupt COMTRADE header: line {line_no}: {text}")
 
 
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def analog_names(text: str) -> dict[str, str]:
+    """How a cfg's text names its analog channels: name -> place and unit, in words.
+
+    What :func:`~campaign.bench.recording.decode_text` compares between encodings.
+
+    Raises
+    ------
+    ValueError
+        If the text does not have the channel counts on line 2 and as many channel lines.
+    """
+    lines = text.replace("\x1a", "").splitlines()
+    m = _COUNTS.match(lines[1]) if len(lines) > 1 else None
+    if not m or len(lines) < 2 + int(m.group(2)):
+        raise ValueError("not a cfg")
+    out: dict[str, str] = {}
+    for k, line in enumerate(lines[2 : 2 + int(m.group(2))], start=1):
+        fields = [f.strip() for f in line.split(",")]
+        if len(fields) < 5:
+            raise ValueError("not a cfg")
+        where = f"analog channel {k} in {fields[4]!r}"
+        out[fields[1]] = f"{out[fields[1]]} and {where}" if fields[1] in out else where
+    return out
+
+
+def _stamp_problem(groups: tuple, layout: str) -> str | None:
+    """Why a time stamp's fields are no date and time (as the package reads them), or None."""
+    a, b, year, hh, mm, ss = (int(g) for g in groups[:6])
+    month, day = (a, b) if layout == "1991" else (b, a)
+    try:
+        _dt.datetime(max(year, 1), max(month, 1), max(day, 1), hh, mm, ss)
+    except ValueError as err:
+        order = "mm/dd/yyyy" if layout == "1991" else "dd/mm/yyyy"
+        return f"not a date and time as {order} ({err})"
+    return None
+
+
 def check_cfg(path: Path, text: str) -> CfgLayout:
     """Check the structure of a ``.cfg`` (line by line) and return its layout.
 
@@ -85,6 +181,8 @@ def check_cfg(path: Path, text: str) -> CfgLayout:
         "corrupt COMTRADE header" with the line and what was expected there.
     """
     lines = text.replace("\x1a", "").splitlines()
+    out = list(lines)  # the text given to the package
+    notes: list[str] = []
     pos = 0
 
     def take(what: str) -> str:
@@ -101,8 +199,20 @@ def check_cfg(path: Path, text: str) -> CfgLayout:
     if len(first) < 2 or len(first) > 3:
         raise _fail(path, 1, f"expected 'station_name,rec_dev_id,rev_year', got {lines[0][:60]!r}")
     rev = first[2] if len(first) == 3 else "1991"
+    layout = rev
     if rev not in REVISIONS:
-        raise _fail(path, 1, f"unknown revision year {rev!r} (expected {', '.join(REVISIONS)})")
+        if rev and not re.fullmatch(r"\d{1,4}", rev):
+            raise _fail(
+                path, 1, f"the revision year {rev!r} is not a year (expected "
+                f"'station_name,rec_dev_id,rev_year' with 1991, 1999, 2001 or 2013)"
+            )
+        layout = "1999"
+        out[0] = ",".join([*lines[0].split(",")[:2], layout])
+        notes.append(
+            f"revision year {rev or '(empty)'!r} is none of {', '.join(REVISIONS)}: read with "
+            f"the 1999 layout (dd/mm/yyyy time stamps, a time multiplier, 99999 for missing "
+            f"values)"
+        )
     counts = take("the channel counts")
     m = _COUNTS.match(counts)
     if not m:
@@ -123,24 +233,21 @@ def check_cfg(path: Path, text: str) -> CfgLayout:
             )
         try:
             int(fields[0])
-            float(fields[5])
+            for i in (5, 8, 9, *(i for i in (10, 11) if i < len(fields))):
+                float(fields[i])
             float(fields[6] or 0)
-            float(fields[8])
-            float(fields[9])
-            if rev != "1991" and len(fields) >= 13:
-                float(fields[10])
-                float(fields[11])
+            float(fields[7] or 0)
         except ValueError:
             raise _fail(
-                path, pos, f"analog channel {k + 1}: a number field (n, a, b, min, max, primary, "
-                f"secondary) is not a number in {line[:80]!r}"
+                path, pos, f"analog channel {k + 1}: a number field (n, a, b, skew, min, max, "
+                f"primary, secondary) is not a number in {line[:80]!r}"
             ) from None
-        if float(fields[5]) == 0:
-            raise _fail(path, pos, f"analog channel {fields[1]!r} has the multiplier a = 0")
     for k in range(n_d):
         line = take(f"status channel {k + 1} of {n_d}")
-        fields = line.split(",")
-        if len(fields) < 3 or not fields[0].strip().isdigit() or len(fields) > 6:
+        fields = [f.strip() for f in line.split(",")]
+        y = fields[4] if len(fields) > 4 else ""
+        if (len(fields) < 3 or not fields[0].isdigit() or len(fields) > 6
+                or (y and not y.lstrip("+-").isdigit())):
             raise _fail(
                 path, pos, f"status channel {k + 1} of {n_d}: expected 'Dn,ch_id,ph,ccbm,y', got "
                 f"{line[:60]!r}: is the status count on line 2 right?"
@@ -156,6 +263,7 @@ def check_cfg(path: Path, text: str) -> CfgLayout:
         raise _fail(path, pos, f"expected the number of sample rates, got {nrates_text[:60]!r}")
     nrates = int(nrates_text)
     rates: list[tuple[float, int]] = []
+    padding = []
     for k in range(max(nrates, 1)):
         line = take(f"sample rate {k + 1}")
         fields = [f.strip() for f in line.split(",")]
@@ -165,155 +273,313 @@ def check_cfg(path: Path, text: str) -> CfgLayout:
                 raise ValueError
         except (ValueError, IndexError):
             raise _fail(path, pos, f"expected 'samp,endsamp', got {line[:60]!r}") from None
+        if rates and endsamp == rates[-1][1]:
+            padding.append(k + 1)  # an empty segment: the package skips it too
+            continue
         if nrates > 0 and not (samp > 0 and math.isfinite(samp)):
             raise _fail(path, pos, f"sample rate {samp:g} Hz must be positive")
-        if endsamp < 1 or (rates and endsamp <= rates[-1][1]):
+        if endsamp < 1 or (rates and endsamp < rates[-1][1]):
             raise _fail(path, pos, f"last sample number {endsamp} does not follow the previous")
         rates.append((samp, endsamp))
+    if padding:
+        notes.append(
+            f"sample rate{'s' if len(padding) > 1 else ''} {', '.join(map(str, padding))} of "
+            f"{nrates} repeat the last sample number {rates[-1][1]} (an empty segment, ignored)"
+        )
     stamps = []
-    for what in ("the start timestamp", "the trigger timestamp"):
-        line = take(what)
-        if line.strip() and not _TIMESTAMP.match(line):
-            raise _fail(path, pos, f"expected {what} 'dd/mm/yyyy,hh:mm:ss.ssssss', got {line[:60]!r}")
-        stamps.append(bool(line.strip()))
+    for what in ("start", "trigger"):
+        line = take(f"the {what} time stamp")
+        m = _TIMESTAMP.match(line)
+        problem = None
+        if not line.strip():
+            problem = "empty"
+        elif not m:
+            problem = f"{line.strip()[:40]!r} is not 'dd/mm/yyyy,hh:mm:ss.ssssss'"
+        else:
+            problem = _stamp_problem(m.groups(), layout)
+            if problem:
+                problem = f"{line.strip()!r} is {problem}"
+            elif not (m.group(7) or "")[1:]:  # no fraction of a second: the package needs one
+                out[pos - 1] = line.rstrip().removesuffix(".") + ".0"
+        if problem:
+            out[pos - 1] = ""
+            notes.append(f"line {pos}: the {what} time stamp {problem}: no trigger from the cfg")
+        stamps.append(problem is None)
     ft = take("the data file type").strip().upper()
     if ft not in DATA_FORMATS:
         raise _fail(path, pos, f"unknown data file type {ft[:20]!r} (expected {', '.join(DATA_FORMATS)})")
-    if rev != "1991" and pos < len(lines):
+    if layout != "1991" and pos < len(lines):
         mult = take("the time multiplier").strip()
-        if mult and not (_is_float(mult) and float(mult) > 0):
-            raise _fail(path, pos, f"expected the time multiplier, got {mult[:60]!r}")
+        if mult and not (_is_float(mult) and float(mult) > 0 and math.isfinite(float(mult))):
+            if nrates == 0:
+                raise _fail(path, pos, f"expected the time multiplier (> 0) of the time stamps, "
+                            f"got {mult[:60]!r}")
+            out[pos - 1] = "1"
+            notes.append(f"line {pos}: time multiplier {mult[:20]!r} ignored (the sample rates "
+                         f"give the time)")
+    if layout == "2013" and pos < len(lines):
+        # time_code,local_code and tmq_code,leapsec: not used; the package needs two fields
+        for k in range(pos, min(pos + 2, len(lines))):
+            if lines[k].strip() and len(lines[k].split(",")) != 2:
+                notes.append(f"line {k + 1}: {lines[k][:40]!r} is not 'time_code,local_code' or "
+                             f"'tmq_code,leapsec': ignored")
+                del out[k:]
+                break
     return CfgLayout(
         rev_year=rev,
+        layout=layout,
         analog_count=n_a,
         status_count=n_d,
         sample_rates=rates,
         total_samples=rates[-1][1],
         data_format=ft,
         has_timestamps=all(stamps),
+        package_text="\n".join(out) + "\n",
+        notes=notes,
     )
 
 
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
+# ----------------------------------------------------------------- the data
 
 
-def _check_dat(cfg_path: Path, dat_path: Path, layout: CfgLayout) -> None:
-    if not dat_path.exists():
-        raise RecordingError(f"{cfg_path}: the COMTRADE data file {dat_path.name} is not beside it")
-    check_file(dat_path, "COMTRADE data")
-    data = dat_path.read_bytes()
+def _dat_content(where: Path, data: bytes, layout: CfgLayout) -> tuple[str | bytes, list[str]]:
+    """The data as the package reads them, after checking their size against the cfg's.
+
+    ASCII: the text without blank lines (and a trailing comma), every line with the cfg's
+    field count; binary: the bytes. Nothing is allocated from the declared sample count.
+    """
     n, n_a, n_d = layout.total_samples, layout.analog_count, layout.status_count
     width = DATA_FORMATS[layout.data_format]
+    notes: list[str] = []
+    kind = describe_content(data[:4096])
     if width == 0:
-        kind = describe_content(data[:4096])
         if kind != "text":
-            raise RecordingError(
-                f"{dat_path}: the cfg says ASCII data but the data file is {kind}"
-            )
-        rows = [r for r in data.decode("latin-1").replace("\x1a", "").splitlines() if r.strip()]
-        fields = len(rows[0].split(",")) if rows else 0
-        if rows and fields != 2 + n_a + n_d:
-            raise RecordingError(
-                f"{dat_path}: data line 1 has {fields} fields; the cfg's {n_a} analog and {n_d} "
-                f"status channels need {2 + n_a + n_d}"
-            )
+            raise RecordingError(f"{where}: the cfg says ASCII data but the data file is {kind}")
+        lines = data.decode("latin-1").replace("\x1a", "").splitlines()
+        need = 2 + n_a + n_d
+        rows: list[str] = []
+        blank = pending = trailing_comma = extra = 0
+        for i, line in enumerate(lines, start=1):
+            if not line.strip():
+                pending += 1  # counted once a data line follows
+                continue
+            if len(rows) == n:
+                extra += 1
+                continue
+            blank, pending = blank + pending, 0
+            count = line.count(",") + 1
+            if count == need + 1 and line.rstrip().endswith(","):
+                line = line.rstrip()[:-1]
+                trailing_comma += 1
+            elif count != need:
+                raise RecordingError(
+                    f"{where}: data line {i} has {count} fields; the cfg's {n_a} analog and "
+                    f"{n_d} status channels need {need}"
+                )
+            rows.append(line)
+        if blank:
+            notes.append(f"{blank} blank line{'s' if blank > 1 else ''} between the data lines "
+                         f"skipped")
+        if trailing_comma:
+            notes.append(f"a trailing comma on {trailing_comma} data line(s) ignored")
         found = len(rows)
+        content: str | bytes = "\n".join(rows) + "\n"
     else:
-        row = 8 + width * n_a + 2 * math.ceil(n_d / 16)
-        if len(data) % row:
+        if kind == "text" and data[:1].isdigit():
             raise RecordingError(
-                f"{dat_path}: {len(data)} bytes are not a whole number of {row}-byte "
+                f"{where}: the cfg says {layout.data_format} data but the data file is text "
+                f"(ASCII data? the cfg's data file type is then wrong)"
+            )
+        row = 8 + width * n_a + 2 * math.ceil(n_d / 16)
+        found = len(data) // row
+        if len(data) % row and found < n:
+            raise RecordingError(
+                f"{where}: {len(data)} bytes are not a whole number of {row}-byte "
                 f"{layout.data_format} samples for {n_a} analog and {n_d} status channels"
             )
-        found = len(data) // row
+        extra = found - n
+        content = data[: n * row]
     if found < n:
         raise RecordingError(
-            f"{dat_path}: the data file has {found} samples, the cfg says {n} (truncated?)"
+            f"{where}: the data file has {found} samples, the cfg says {n} (truncated?)"
         )
+    if extra > 0:
+        notes.append(f"the data file holds {extra} sample(s) more than the cfg's {n}: not read")
+    return content, notes
 
 
-def _decode_text(path: Path, data: bytes) -> tuple[str, str]:
-    kind = describe_content(data[:4096])
-    if kind != "text":
-        raise RecordingError(f"{path}: not a COMTRADE configuration (text) file: it looks like {kind}")
-    try:
-        return data.decode("utf-8"), "utf-8"
-    except UnicodeDecodeError:
-        return data.decode("latin-1"), "latin-1"
+def _ascii_problem(where: Path, rows: list[str], layout: CfgLayout, names: list[str]) -> str | None:
+    """Where an ASCII data file holds what the package cannot read: line, field, value."""
+    missing = "" if layout.layout == "1991" else "99999"
+    n_a = layout.analog_count
+    for i, line in enumerate(rows, start=1):
+        cells = [c.strip() for c in line.split(",")]
+        checks = [(0, int, "the sample number"), (1, float, "the time stamp")]
+        checks += [(2 + k, float, f"channel {names[k]!r}") for k in range(n_a)]
+        checks += [(2 + n_a + k, int, f"status channel {k + 1}") for k in range(layout.status_count)]
+        for j, kind, what in checks:
+            cell = cells[j]
+            if (j == 1 and not cell) or (2 <= j < 2 + n_a and cell == missing):
+                continue
+            try:
+                kind(cell)
+            except ValueError:
+                return (f"{where}: data sample {i}, field {j + 1} ({what}): {cell[:20]!r} is not "
+                        f"{'an integer' if kind is int else 'a number'}")
+    return None
 
 
-def read_comtrade(path: Path) -> RawRecording:
+def _split_cff(path: Path, data: bytes) -> tuple[bytes, bytes, str | None]:
+    """The CFG and DAT sections of a ``.cff`` and the DAT section's format."""
+    sections = []
+    for m in _CFF_HEADER.finditer(data):
+        sections.append(m)
+        if m.group(1).upper() == b"DAT" and (m.group(2) or b"ASCII").upper() != b"ASCII":
+            break  # binary data follow: no header can be looked for in them
+    kinds = [s.group(1).upper() for s in sections]
+    if b"CFG" not in kinds:
+        raise RecordingError(f"{path}: not a COMTRADE .cff file: no '--- file type: CFG ---'")
+    if b"DAT" not in kinds:
+        raise RecordingError(f"{path}: the .cff has no '--- file type: DAT ... ---' section")
+
+    def body(i: int) -> bytes:
+        start = sections[i].end()
+        start += 2 if data[start : start + 2] == b"\r\n" else 1 if data[start : start + 1] in b"\r\n" else 0
+        end = sections[i + 1].start() if i + 1 < len(sections) else len(data)
+        return data[start:end]
+
+    cfg = body(kinds.index(b"CFG"))
+    i = kinds.index(b"DAT")
+    fmt = (sections[i].group(2) or b"").decode("ascii").upper() or None
+    dat = body(i)
+    if sections[i].group(3) is not None and fmt != "ASCII":
+        dat = dat[: int(sections[i].group(3))]
+    return cfg, dat, fmt
+
+
+# ----------------------------------------------------------------- the reader
+
+
+def read_comtrade(
+    path: Path, wanted: Collection[str] | None = None, encoding: str | None = None
+) -> RawRecording:
     """Read a COMTRADE recording (see the module's description).
 
     Parameters
     ----------
     path : Path
         The ``.cfg``, the ``.dat`` (the ``.cfg`` beside it is read) or a ``.cff``.
+    wanted : collection of str, optional
+        The analog channels the plan maps: they choose the text encoding, and a problem in
+        one of them is an error (in another channel, a note).
+    encoding : str, optional
+        The ``.cfg``'s text encoding; detected if absent.
     """
     import comtrade  # the PyPI package, not this module
 
     cfg_path, dat_path = comtrade_files(path)
     check_file(cfg_path, "COMTRADE configuration")
+    if dat_path is not None and cfg_path.stat().st_size > MAX_CFG_BYTES:
+        raise RecordingError(
+            f"{cfg_path}: {cfg_path.stat().st_size / 2**20:.0f} MB is not a COMTRADE "
+            f"configuration (a cfg is text of a few kB)"
+        )
     data = cfg_path.read_bytes()
-    if dat_path is None:  # .cff: check its CFG section
-        sections = list(_CFF_SECTION.finditer(data))
-        cfg_parts = [
-            (s, sections[i + 1].start() if i + 1 < len(sections) else len(data))
-            for i, s in enumerate(sections)
-            if s.group(1).upper() == b"CFG"
-        ]
-        if not cfg_parts:
-            raise RecordingError(f"{cfg_path}: not a COMTRADE .cff file: no '--- file type: CFG ---'")
-        s, end = cfg_parts[0]
-        text, encoding = _decode_text(cfg_path, data[s.end() : end].lstrip(b"\r\n"))
+    if dat_path is None:  # .cff: its CFG and DAT sections
+        kind = describe_content(data[:4096])
+        if kind not in ("text", "binary data"):
+            raise RecordingError(f"{cfg_path}: not a COMTRADE .cff file: it looks like {kind}")
+        cfg_bytes, dat_bytes, dat_fmt = _split_cff(cfg_path, data)
+        dat_where = cfg_path
     else:
-        text, encoding = _decode_text(cfg_path, data)
-    layout = check_cfg(cfg_path, text)
+        cfg_bytes, dat_fmt, dat_where = data, None, dat_path
+    kind = describe_content(cfg_bytes[:4096])
+    if kind != "text":
+        raise RecordingError(
+            f"{cfg_path}: not a COMTRADE configuration (text) file: it looks like {kind}"
+        )
+    decoded = decode_text(cfg_path, cfg_bytes, wanted, analog_names, encoding)
+    layout = check_cfg(cfg_path, decoded.text)
     if dat_path is not None:
-        _check_dat(cfg_path, dat_path, layout)
+        if not dat_path.exists():
+            raise RecordingError(
+                f"{cfg_path}: the COMTRADE data file {dat_path.name} is not beside it"
+            )
+        check_file(dat_path, "COMTRADE data")
+        dat_bytes = dat_path.read_bytes()
+    elif dat_fmt is not None and dat_fmt != layout.data_format:
+        raise RecordingError(
+            f"{cfg_path}: the .cff's DAT section says {dat_fmt}, its CFG section "
+            f"{layout.data_format}"
+        )
+    content, dat_notes = _dat_content(dat_where, dat_bytes, layout)
 
     rec = comtrade.Comtrade(ignore_warnings=True, use_numpy_arrays=True, use_double_precision=True)
     try:
-        rec.load(str(cfg_path), None if dat_path is None else str(dat_path), encoding=encoding)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            rec.read(layout.package_text, content)
     except Exception as err:  # the package raises bare ValueError, IndexError, struct errors
+        where = None
+        if isinstance(content, str):
+            names = [line.split(",")[1].strip() for line in
+                     decoded.text.splitlines()[2 : 2 + layout.analog_count]]
+            where = _ascii_problem(dat_where, content.splitlines(), layout, names)
         raise RecordingError(
-            f"{cfg_path}: cannot read the COMTRADE record: {type(err).__name__}: {err}"
+            where or f"{cfg_path}: cannot read the COMTRADE record: {type(err).__name__}: {err}"
         ) from None
 
-    time_s = np.asarray(rec.time, dtype=float)[: layout.total_samples].copy()
-    names = [ch.name for ch in rec.cfg.analog_channels]
-    check_names(cfg_path, names, "analog channel")
-    channels: dict[str, np.ndarray] = {}
-    units: dict[str, str | None] = {}
     notes: list[str] = [
         f"COMTRADE {layout.rev_year} {layout.data_format}, {layout.analog_count} analog channels"
     ]
+    if decoded.note:
+        notes.append(decoded.note)
+    notes += layout.notes + dat_notes
+    time_s = np.asarray(rec.time, dtype=float)[: layout.total_samples].copy()
+    analog = rec.cfg.analog_channels
+    wanted_set = set(wanted or ())
+    dups = duplicated(cfg_path, [ch.name for ch in analog], wanted_set, "analog channel")
+    left_out = [f"{name!r} (analog channels {', '.join(map(str, ks))}: one name)"
+                for name, ks in dups.items()]
+    channels: dict[str, np.ndarray] = {}
+    units: dict[str, str | None] = {}
     secondary = []
-    for ch, values in zip(rec.cfg.analog_channels, rec.analog, strict=True):
+    for k, (ch, values) in enumerate(zip(analog, rec.analog, strict=True), start=1):
+        if ch.name in dups:
+            continue
+        problem = None
+        if ch.a == 0:
+            problem = f"has the multiplier a = 0: every sample reads as b = {ch.b:g}"
+        elif ch.pors.strip().upper() == "S" and (ch.secondary == 0 or ch.primary == 0):
+            problem = (f"holds secondary values (S) but its ratio is "
+                       f"{ch.primary:g}/{ch.secondary:g}")
+        if problem:
+            if ch.name in wanted_set:
+                raise RecordingError(
+                    f"{cfg_path}: channel {ch.name!r} (analog channel {k}) {problem}; expected "
+                    f"a channel with a non-zero multiplier and ratio"
+                )
+            left_out.append(f"{ch.name!r} (analog channel {k}: {problem.split(':')[0]})")
+            continue
         v = np.asarray(values, dtype=float)[: time_s.size].copy()
         if ch.pors.strip().upper() == "S":
-            if ch.secondary == 0 or ch.primary == 0:
-                raise RecordingError(
-                    f"{cfg_path}: analog channel {ch.name!r} holds secondary values (S) but its "
-                    f"ratio is {ch.primary:g}/{ch.secondary:g}"
-                )
             v *= ch.primary / ch.secondary
             secondary.append(f"{ch.name} x {ch.primary:g}/{ch.secondary:g}")
         if ch.skew:
             v = np.interp(time_s, time_s + ch.skew * 1e-6, v)
         channels[ch.name] = v
         units[ch.name] = ch.uu.strip() or None
+    if left_out:
+        notes.append("left out, not mapped: " + "; ".join(left_out))
     if secondary:
         notes.append("secondary values converted to primary: " + ", ".join(secondary))
 
     trigger = None
     if layout.has_timestamps:
         trigger = float(time_s[0] + rec.trigger_time)
+        if rec.trigger_time < 0:
+            notes.append(f"the trigger time stamp is {-rec.trigger_time:.6g} s before the start "
+                         f"time stamp (the first sample)")
     if len({r for r, _ in layout.sample_rates}) > 1 and layout.sample_rates[0][0] > 0:
         _check_monotonic(cfg_path, time_s)
         fastest = max(r for r, _ in layout.sample_rates)
@@ -330,7 +596,7 @@ def read_comtrade(path: Path) -> RawRecording:
         check_time(cfg_path, time_s)
     return RawRecording(
         path=cfg_path, format="comtrade", time_s=time_s, channels=channels, units=units,
-        trigger_time_s=trigger, notes=notes,
+        trigger_time_s=trigger, notes=notes, encoding=decoded.encoding,
     )
 
 

@@ -12,18 +12,33 @@ The delimiter is sniffed (tab, ``;``, ``|``, ``,``, else whitespace); when it is
 a comma inside a number is a decimal comma (``0,005``, as the methodology writes). A unit in
 brackets at the end of a name (``P [MW]``, ``gate (mm)``) counts as a declared unit when there
 is no unit row; the name stays whole.
+
+The text is UTF-8 (with or without a byte order mark), UTF-16 with one (a spreadsheet's
+"Unicode text"), the recording's ``encoding``, or the code page under which the plan's
+channel names are found in the header (:func:`~campaign.bench.recording.decode_text`). The
+time column is the recording's ``time_channel`` or the one column named like a time
+(``time``, ``t``, ``time_s``, ``Zeit [ms]``...); several such columns are ambiguous. A column
+name that appears twice is an error if the plan maps it, else left out with a note.
 """
 
 from __future__ import annotations
 
 import csv as _csv
 import re
+from collections.abc import Collection
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import RecordingError
-from .recording import RawRecording, check_names, check_time, describe_content
+from .recording import (
+    RawRecording,
+    bom_encoding,
+    check_time,
+    decode_text,
+    describe_content,
+    duplicated,
+)
 
 DELIMITERS = ("\t", ";", "|", ",")
 _COMMENT = ("#", "%", "//")
@@ -35,6 +50,8 @@ _TIME_NAMES = re.compile(
 _BRACKET_UNIT = re.compile(r"^.*?\S\s*[\[(]\s*([^\])]+?)\s*[\])]\s*$")
 _TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0}
 _DELIMITER_NAMES = {"\t": "tab", ";": "';'", "|": "'|'", ",": "','", None: "whitespace"}
+_HEAD_BYTES = 1 << 16
+"""The encoding is found on the lines within the first 64 kB (the header is there)."""
 
 
 def _is_number(cell: str) -> bool:
@@ -45,14 +62,39 @@ def _is_number(cell: str) -> bool:
     return True
 
 
-def _decode(path: Path, data: bytes) -> str:
-    kind = describe_content(data[:4096])
-    if kind != "text":
-        raise RecordingError(f"{path}: not a text (CSV) file: it looks like {kind}")
-    try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        return data.decode("latin-1")
+def _content_lines(text: str) -> list[tuple[int, str]]:
+    """The lines that are neither blank nor comments, with their 1-based numbers."""
+    return [
+        (i + 1, line)
+        for i, line in enumerate(text.splitlines())
+        if line.strip() and not line.lstrip().startswith(_COMMENT)
+    ]
+
+
+def header_names(text: str) -> dict[str, str]:
+    """How a CSV's text names its columns: name -> place and what is under it, in words.
+
+    What :func:`~campaign.bench.recording.decode_text` compares between encodings.
+    """
+    lines = [line for _, line in _content_lines(text)[: _MAX_UNIT_ROWS + 50]]
+    if not lines:
+        raise ValueError("no lines")
+    rows = _split(lines[:2], sniff_delimiter(lines))
+    under = rows[1] if len(rows) > 1 else []
+    return {
+        name: f"column {j + 1}" + (f" over {under[j]!r}" if j < len(under) else "")
+        for j, name in enumerate(rows[0])
+    }
+
+
+def _decode(path: Path, data: bytes, wanted, encoding) -> tuple[str, str, str | None]:
+    if bom_encoding(data) is None:  # UTF-16 holds NUL bytes: look at it only without a BOM
+        kind = describe_content(data[:4096])
+        if kind != "text":
+            raise RecordingError(f"{path}: not a text (CSV) file: it looks like {kind}")
+    decoded = decode_text(path, data, wanted, header_names, encoding, head=_HEAD_BYTES)
+    text = decoded.text[1:] if decoded.text.startswith("\ufeff") else decoded.text
+    return text, decoded.encoding, decoded.note
 
 
 def sniff_delimiter(lines: list[str]) -> str | None:
@@ -76,14 +118,27 @@ def _split(lines: list[str], delim: str | None) -> list[list[str]]:
     return [[cell.strip() for cell in row] for row in _csv.reader(lines, delimiter=delim)]
 
 
-def read_csv(path: Path, time_channel: str | None = None) -> RawRecording:
-    """Read a CSV/TSV recording (see the module's description)."""
-    text = _decode(path, path.read_bytes())
-    numbered = [
-        (i + 1, line)
-        for i, line in enumerate(text.splitlines())
-        if line.strip() and not line.lstrip().startswith(_COMMENT)
-    ]
+def read_csv(
+    path: Path,
+    time_channel: str | None = None,
+    wanted: Collection[str] | None = None,
+    encoding: str | None = None,
+) -> RawRecording:
+    """Read a CSV/TSV recording (see the module's description).
+
+    Parameters
+    ----------
+    path : Path
+    time_channel : str, optional
+        The time column; the one named like a time if absent.
+    wanted : collection of str, optional
+        The columns the plan maps: they choose the text encoding, and a duplicated one is an
+        error.
+    encoding : str, optional
+        The file's text encoding; detected if absent.
+    """
+    text, text_encoding, encoding_note = _decode(path, path.read_bytes(), wanted, encoding)
+    numbered = _content_lines(text)
     if not numbered:
         raise RecordingError(f"{path}: the file has no data (only blank or comment lines)")
     lines = [line for _, line in numbered]
@@ -108,7 +163,8 @@ def read_csv(path: Path, time_channel: str | None = None) -> RawRecording:
             f"{path}: the header (line {numbered[0][0]}) has an empty column name "
             f"(column {header.index('') + 1})"
         )
-    check_names(path, header, "column")
+    wanted_set = set(wanted or ()) | ({time_channel} if time_channel else set())
+    dups = duplicated(path, header, wanted_set, "column")
     # a comma that does not delimit can only be a decimal comma (0,005)
     decimal_comma = delim != "," and any("," in line for line in lines[1:])
 
@@ -183,6 +239,12 @@ def read_csv(path: Path, time_channel: str | None = None) -> RawRecording:
                 f"{path}: no time column (none named time, time_s, t...); give the "
                 f"recording's time_channel; columns: {', '.join(header)}"
             )
+        if len(matches) > 1:
+            raise RecordingError(
+                f"{path}: several columns are named like a time "
+                f"({', '.join(repr(header[j]) for j in matches)}): give the recording's "
+                f"time_channel"
+            )
         tcol = matches[0]
     tname = header[tcol]
     m = _TIME_NAMES.match(tname.strip())
@@ -194,14 +256,20 @@ def read_csv(path: Path, time_channel: str | None = None) -> RawRecording:
         )
     time_s = values[:, tcol] * _TIME_UNITS[tunit]
     check_time(path, time_s, f"time column {tname!r}")
-    channels = {name: values[:, j].copy() for j, name in enumerate(header) if j != tcol}
-    units.pop(tname, None)
+    channels = {name: values[:, j].copy() for j, name in enumerate(header)
+                if j != tcol and name not in dups}
+    units = {name: u for name, u in units.items() if name in channels}
     notes = [
         f"CSV: {_DELIMITER_NAMES[delim]} delimiter, decimal "
         f"{'comma' if decimal_comma else 'point'}, {len(unit_rows)} unit row(s), "
         f"time column {tname!r}"
     ]
+    if encoding_note:
+        notes.append(encoding_note)
+    if dups:
+        notes.append("left out, not mapped: " + "; ".join(
+            f"{name!r} (columns {', '.join(map(str, ks))}: one name)" for name, ks in dups.items()))
     return RawRecording(
         path=path, format="csv", time_s=time_s, channels=channels, units=units,
-        trigger_time_s=None, notes=notes,
+        trigger_time_s=None, notes=notes, encoding=text_encoding,
     )

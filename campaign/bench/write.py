@@ -129,6 +129,7 @@ def write_comtrade(
     rec_dev_id: str = "bench",
     line_frequency_hz: float = 60.0,
     start_timestamp: _dt.datetime | None = None,
+    encoding: str = "utf-8",
 ) -> tuple[Path, Path]:
     """Write a COMTRADE ``.cfg``/``.dat`` pair (IEEE C37.111-1999 or -2013).
 
@@ -159,6 +160,9 @@ def write_comtrade(
         Nominal line frequency of the cfg [Hz].
     start_timestamp : datetime, optional
         Time of the first sample; 1 January 2000 00:00 if absent.
+    encoding : str
+        Text encoding of the cfg (UTF-8 as C37.111-2013 says; ``'cp1251'``, ``'gbk'``... as
+        some recorders write).
 
     Returns
     -------
@@ -232,7 +236,7 @@ def write_comtrade(
     if cfg.suffix.lower() != ".cfg":
         raise ValueError(f"path_cfg must end in .cfg (got {cfg.name!r})")
     dat = cfg.with_suffix(".dat" if cfg.suffix == ".cfg" else ".DAT")
-    cfg.write_text("\r\n".join(lines) + "\r\n", encoding="utf-8", newline="")
+    cfg.write_text("\r\n".join(lines) + "\r\n", encoding=encoding, newline="")
     numbers = np.arange(1, n + 1)
     if fmt == "ASCII":
         cols = [numbers, stamps, *samples]

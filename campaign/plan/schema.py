@@ -711,13 +711,36 @@ class Recording(_Model):
     format: Literal["csv", "comtrade", "mat"] | None = Field(
         None, description="File format; from the extension if absent."
     )
-    time_channel: str | None = Field(None, description="Time channel [s] (CSV, MAT).")
+    time_channel: str | None = Field(
+        None, description="Time channel [s] (CSV column, MAT variable, `var[k]` for a matrix's "
+        "row k); found by its name (time, t...) if absent, never guessed among several."
+    )
+    encoding: str | None = Field(
+        None, description="Text encoding of the COMTRADE .cfg or the CSV (utf-8, cp1251, gbk, "
+        "latin-1...); if absent, UTF-8 or the one under which the mapped channel names are found."
+    )
     channels: dict[str, Channel] = Field(
         description="Model signal (freq_dev, pid_out, gate, TU_pelec...) -> recorded channel."
     )
     disturbance_time_s: float | None = Field(
         None, description="Time of the disturbance in the file [s]; found from the signal if absent."
     )
+
+    @field_validator("encoding")
+    @classmethod
+    def _codec(cls, encoding: str | None) -> str | None:
+        if encoding is None:
+            return None
+        import codecs
+
+        try:
+            codecs.lookup(encoding)
+        except LookupError:
+            raise ValueError(
+                f"unknown text encoding {encoding!r}; expected a codec name such as utf-8, "
+                f"cp1251, gbk, latin-1"
+            ) from None
+        return encoding
 
     @field_validator("channels")
     @classmethod

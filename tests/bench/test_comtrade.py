@@ -1,5 +1,7 @@
 """COMTRADE recordings: revisions, data formats, scaling, primary/secondary, rates, trigger."""
 
+import re
+
 import comtrade
 import numpy as np
 import pytest
@@ -109,12 +111,18 @@ def _good_cfg(tmp_path, **kw):
         (lambda ls: [ls[0], "4,4A,0D", *ls[2:]], "line 6: analog channel 4 of 4 has 1 fields"),
         (lambda ls: [ls[0], "3,2A,1D", *ls[2:]], "line 5: status channel 1 of 1: expected"),
         (lambda ls: [ls[0], "three channels", *ls[2:]], "line 2: expected the channel counts"),
-        (lambda ls: [ls[0].replace("1999", "2042"), *ls[1:]], "line 1: unknown revision year '2042'"),
+        (lambda ls: [ls[0].replace("1999", "REL670"), *ls[1:]], "line 1: the revision year "
+         "'REL670' is not a year"),
+        (lambda ls: [ls[0] + ",x", *ls[1:]], "line 1: expected 'station_name,rec_dev_id,rev_year'"),
         (lambda ls: [*ls[:2], ls[2].replace(",pu,", ",pu,x,"), *ls[3:]], "line 3: analog channel 1: "
          "a number field"),
         (lambda ls: [x.replace("ASCII", "EBCDIC") for x in ls], "unknown data file type 'EBCDIC'"),
-        (lambda ls: [x.replace("01/01/2000,", "2000-01-01 ") for x in ls],
-         "line 9: expected the start timestamp"),
+        (lambda ls: [*ls[:6], "2", "100,1000", "50,900", *ls[8:]], "line 9: last sample number 900 "
+         "does not follow the previous"),
+        (lambda ls: [*ls[:6], "2", "0,500", "0,1000", *ls[8:]], "line 8: sample rate 0 Hz must be "
+         "positive"),
+        (lambda ls: [*ls[:2], ls[2].replace(",0,-99998,", ",late,-99998,"), *ls[3:]],
+         "line 3: analog channel 1: a number field"),
         (lambda ls: [*ls[:7], "100,zero", *ls[8:]], "line 8: expected 'samp,endsamp'"),
     ],
 )
@@ -172,12 +180,24 @@ def test_not_a_cfg(tmp_path):
         read_recording(tmp_path / "y.dat")
 
 
-def test_duplicate_channel_names(tmp_path):
+def test_duplicate_names_and_a_zero_multiplier_only_matter_when_mapped(tmp_path):
     cfg, _, lines = _good_cfg(tmp_path)
-    lines[3] = lines[3].replace(",P,", ",freq,")
+    lines[3] = lines[3].replace(",P,", ",freq,")  # analog channels 1 and 2 are both 'freq'
+    lines[4] = re.sub(r"^(3,gate,,,mm,)[^,]+,", r"\g<1>0,", lines[4])  # gate: a = 0
     cfg.write_text("\r\n".join(lines), newline="")
-    with pytest.raises(RecordingError, match="analog channel name 'freq' appears twice"):
-        read_recording(cfg)
+    ref = comtrade.Comtrade(ignore_warnings=True, use_numpy_arrays=True)
+    ref.load(str(cfg))  # the package reads it
+    assert [ch.name for ch in ref.cfg.analog_channels] == ["freq", "freq", "gate"]
+    raw = read_recording(cfg, channels=[])
+    assert raw.channels == {}
+    assert raw.notes[-1] == ("left out, not mapped: 'freq' (analog channels 1, 2: one name); "
+                             "'gate' (analog channel 3: has the multiplier a = 0)")
+    with pytest.raises(RecordingError, match="r.cfg: channel 'freq' is ambiguous: analog channels "
+                       "1 and 2 are both named 'freq'; expected one channel of that name"):
+        read_recording(cfg, channels=["freq"])
+    with pytest.raises(RecordingError, match="r.cfg: channel 'gate' \\(analog channel 3\\) has "
+                       "the multiplier a = 0: every sample reads as b = 300"):
+        read_recording(cfg, channels=["gate"])
 
 
 @pytest.mark.parametrize("fmt", ["ASCII", "BINARY"])

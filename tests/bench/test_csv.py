@@ -82,7 +82,6 @@ def test_empty_cells_are_nan(tmp_path):
         (b"time;P\n0;1\n0,1;x\n", "non-numeric value 'x' at line 3, column 'P'"),
         (b"time;P\n0;1\n0,1;2;3\n", "line 3 has 3 fields, the header has 2"),
         (b"clock;P\n0;1\n1;2\n", "no time column.*columns: clock, P"),
-        (b"t;P;P\n0;1;2\n1;2;3\n", "column name 'P' appears twice"),
         (b"t;P\n0;1\n0,02;2\n0,01;3\n", "not monotonic: it goes back at sample 3 \\(t = 0.01 s after 0.02 s\\)"),
         (b"t;P\n0;1\n0,01;2\n0,01;3\n", "duplicated: sample 3 repeats t = 0.01 s"),
         (b"t;P\n0;1\n0,01;2\n0,02;3\n0,5;4\n0,51;5\n", "gap of 0.48 s after t = 0.02 s \\(sample 3"),
