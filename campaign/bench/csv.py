@@ -48,7 +48,8 @@ _TIME_NAMES = re.compile(
     re.IGNORECASE,
 )
 _BRACKET_UNIT = re.compile(r"^.*?\S\s*[\[(]\s*([^\])]+?)\s*[\])]\s*$")
-_TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0}
+_TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0,
+               "с": 1.0, "сек": 1.0, "мс": 1e-3, "秒": 1.0, "毫秒": 1e-3}
 _DELIMITER_NAMES = {"\t": "tab", ";": "';'", "|": "'|'", ",": "','", None: "whitespace"}
 _HEAD_BYTES = 1 << 16
 """The encoding is found on the lines within the first 64 kB (the header is there)."""

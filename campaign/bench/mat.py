@@ -160,11 +160,11 @@ def load_variables(path: Path) -> tuple[dict, str]:
 # ----------------------------------------------------------------- layouts
 
 
-def _array(v) -> np.ndarray | None:
-    """``v`` as an array if it is one (a list of equal arrays too), else None."""
+def _array(v, lists: bool = False) -> np.ndarray | None:
+    """``v`` if it is an array (with ``lists``, a list of equal arrays too), else None."""
     if isinstance(v, np.ndarray):
         return v
-    if isinstance(v, (list, tuple, int, float)):
+    if lists and isinstance(v, (list, tuple)):
         try:
             return np.asarray(v)
         except (ValueError, TypeError):  # a list of arrays of several shapes
@@ -172,8 +172,9 @@ def _array(v) -> np.ndarray | None:
     return None
 
 
-def _numeric(v) -> np.ndarray | None:
-    a = _array(v)
+def _numeric(v, lists: bool = False) -> np.ndarray | None:
+    """A numeric, non-empty array as floats, or None (a variable that is a cell: None)."""
+    a = _array(v, lists)
     if a is not None and a.dtype.kind in "biuf" and a.size > 0:
         return a.astype(float)
     return None
@@ -229,14 +230,17 @@ def _struct_signals(v) -> list[dict] | None:
 
 
 def _struct_time(v) -> np.ndarray | None:
-    return _vector(v["time"]) if _struct_signals(v) is not None else None
+    if _struct_signals(v) is None:
+        return None
+    a = _numeric(v["time"], lists=True)
+    return a if a is not None and a.ndim == 1 else None
 
 
 def _struct_channels(name: str, v: dict, n: int) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
     signals = _struct_signals(v)
     for k, s in enumerate(signals):
-        values = _numeric(s["values"])
+        values = _numeric(s["values"], lists=True)  # a v7.3 struct array's field: a list
         if values is None:
             continue
         label = s.get("label", "")

@@ -322,9 +322,10 @@ def _strict(path: Path, data: bytes, encoding: str, why: str) -> str:
         return data.decode(encoding)
     except UnicodeDecodeError as err:
         line = data[: err.start].count(b"\n") + 1
+        name = encoding.removesuffix("-sig")
         raise RecordingError(
-            f"{path}: line {line}: byte 0x{data[err.start]:02x} is not valid {encoding} ({why}); "
-            f"expected text in that encoding, or give the recording's right encoding"
+            f"{path}: line {line}: byte 0x{data[err.start]:02x} is not valid {name} ({why}); "
+            f"expected text in {name}, or give the recording's encoding"
         ) from None
 
 

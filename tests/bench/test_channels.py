@@ -217,3 +217,81 @@ def test_disturbance_not_found(tmp_path, example_plan, with_recording):
     with pytest.raises(RecordingError, match="channel 'F' \\(freq_dev\\) never departs from its "
                        "initial level"):
         load_bench_test(example_plan, test, tmp_path)
+
+
+# ----------------------------------------------------------------- real recorders' files
+
+
+def test_a_trigger_before_the_record_is_noted_with_what_was_used(tmp_path, example_plan,
+                                                                 with_recording):
+    t = np.arange(0, 40, 0.01)
+    pu = _pu_signals(t - 12.0)
+    u = example_plan.unit
+    write_comtrade(tmp_path / "r.cfg", t, {"F": pu["freq_dev"] * u.rated_frequency_hz},
+                   {"F": "Hz"}, trigger_time_s=-1.5)
+    test = with_recording(1, "r.cfg", {"freq_dev": ("F", "Hz")}, duration_s=20.0)
+    trace = load_bench_test(example_plan, test, tmp_path)
+    assert trace.disturbance_time_in_file_s == pytest.approx(12.0, abs=0.011)
+    notes = " | ".join(trace.notes)
+    assert "the trigger time stamp is 1.5 s before the start time stamp" in notes
+    assert ("COMTRADE trigger at -1.5 s in the file, before the record's first sample (0 s to "
+            "39.99 s): not the disturbance instant") in notes
+    assert "found where freq_dev leaves its initial level" in notes
+    assert trace.notes[-2].endswith("instead of the COMTRADE trigger")
+
+
+def test_a_cp1251_recording_mapped_by_its_cyrillic_names(tmp_path, example_plan, with_recording):
+    t = np.arange(0, 40, 0.01)
+    pu = _pu_signals(t - 12.0)
+    u = example_plan.unit
+    write_comtrade(tmp_path / "ru.cfg", t,
+                   {"Частота": pu["freq_dev"] * u.rated_frequency_hz,
+                    "Мощность": pu["TU_pelec"] * u.rated_turbine_power_mw},
+                   {"Частота": "Hz", "Мощность": "MW"}, "ГЭС", data_format="BINARY",
+                   encoding="cp1251")
+    mapping = {"freq_dev": ("Частота", "Hz"), "TU_pelec": ("Мощность", "MW")}
+    for recording in ({}, {"encoding": "cp1251"}):
+        test = with_recording(1, "ru.cfg", mapping, recording, duration_s=20.0)
+        trace = load_bench_test(example_plan, test, tmp_path)
+        assert_allclose(trace["TU_pelec"][-1], _pu_signals(np.array([10.0]))["TU_pelec"][0],
+                        atol=1e-4)
+        assert "cp1251" in trace.notes[0]
+    test = with_recording(1, "ru.cfg", {"freq_dev": ("Частото", "Hz")}, duration_s=20.0)
+    with pytest.raises(RecordingError, match="ru.cfg: channel 'Частото' \\(freq_dev\\) not found; "
+                       "the file has: .*give the recording's encoding if they look garbled"):
+        load_bench_test(example_plan, test, tmp_path)
+
+
+def test_the_recording_encoding_must_be_a_codec():
+    from pydantic import ValidationError
+
+    from campaign.plan.schema import Recording
+
+    with pytest.raises(ValidationError, match="unknown text encoding 'cp-1251'; expected a codec "
+                       "name such as utf-8, cp1251, gbk, latin-1"):
+        Recording(file="r.cfg", channels={}, encoding="cp-1251")
+    assert Recording(file="r.cfg", channels={}, encoding="GB2312").encoding == "GB2312"
+
+
+def test_a_mat_time_axis_is_the_one_that_fits_the_mapping(tmp_path, example_plan, with_recording):
+    """The reported file: ``tau`` (301 samples at 10 Hz) is the time; a 2-row matrix whose first
+    column increases was taken as a 2-sample time ("resampled from 0.79549 Hz")."""
+    import scipy.io
+
+    tau = np.arange(301) / 10.0
+    pu = _pu_signals(tau - 12.0)
+    u = example_plan.unit
+    misleading = np.array([[0.2, 5.0, 3.0, 1.0], [1.457, 2.0, 4.0, 0.5]])  # column 1 increases
+    scipy.io.savemat(tmp_path / "r.mat", {
+        "settings": misleading, "tau": tau[:, None],
+        "P": pu["TU_pelec"][:, None] * u.rated_turbine_power_mw,
+        "F": pu["freq_dev"][:, None] * u.rated_frequency_hz,
+    })
+    test = with_recording(1, "r.mat", {"freq_dev": ("F", "Hz"), "TU_pelec": ("P", "MW")},
+                          {"disturbance_time_s": 12.0}, duration_s=25.0)
+    trace = load_bench_test(example_plan, test, tmp_path)
+    assert "time 'tau' (no variable is named like a time: the only increasing vector or matrix " \
+           "row that fits the mapped channels)" in trace.notes[0]
+    assert trace.notes[-1] == "resampled linearly from 10 Hz onto 100 Hz"
+    assert_allclose(trace["TU_pelec"][::100], _pu_signals(np.arange(26.0) - 10.0)["TU_pelec"],
+                    atol=1e-9)

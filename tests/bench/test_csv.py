@@ -127,3 +127,70 @@ def test_comma_delimiter_decimal_point(tmp_path):
     raw = read_recording(path)
     assert raw.units == {"freq": None, "P": "MW", "gate": None}
     assert_allclose(raw.channels["gate"], CH["gate"], rtol=1e-11)
+
+
+# ----------------------------------------------------------------- encodings, names, time
+
+TEXT = "время_с;Частота;Мощность\nс;Гц;МВт\n0,00;0,0;75,1\n0,01;0,0;75,2\n0,02;-0,3;75,3\n"
+
+
+def test_a_utf8_bom_and_decimal_commas(tmp_path):
+    path = tmp_path / "r.csv"
+    path.write_bytes(b"\xef\xbb\xbf" + b"time;P [MW]\n0,0;1,5\n0,1;2,5\n")
+    raw = read_recording(path, channels=["P [MW]"])
+    assert list(raw.channels) == ["P [MW]"] and raw.units == {"P [MW]": "MW"}
+    assert_allclose(raw.channels["P [MW]"], [1.5, 2.5])
+
+
+def test_utf16_with_a_bom_as_spreadsheets_write_unicode_text(tmp_path):
+    path = tmp_path / "r.txt"
+    path.write_bytes(TEXT.replace("время_с", "t").replace(";", "\t").encode("utf-16"))
+    raw = read_recording(path)
+    assert raw.encoding == "utf-16" and "text read as utf-16 (byte order mark)" in raw.notes
+    assert raw.units == {"Частота": "Гц", "Мощность": "МВт"}
+    assert_allclose(raw.channels["Частота"], [0, 0, -0.3])
+
+
+def test_a_cp1251_header_by_the_mapped_names(tmp_path):
+    path = tmp_path / "r.csv"
+    path.write_bytes(TEXT.replace("время_с", "t").encode("cp1251"))
+    raw = read_recording(path, channels=["Мощность"])
+    assert raw.encoding == "cp1251" and raw.units["Мощность"] == "МВт"
+    assert_allclose(raw.channels["Мощность"], [75.1, 75.2, 75.3])
+    assert read_recording(path, encoding="windows-1251").units["Частота"] == "Гц"
+    with pytest.raises(RecordingError, match="r.csv: line 1: byte 0xd7 is not valid utf-8 \\(the "
+                       "recording's encoding\\)"):
+        read_recording(path, encoding="utf-8")
+
+
+def test_the_encoding_found_in_the_header_decodes_the_rest(tmp_path):
+    path = tmp_path / "r.csv"
+    rows = "".join(f"{k / 100:.2f};{k % 7};75\n".replace(".", ",") for k in range(20000))
+    path.write_bytes(("t;Частота;Мощность\n" + rows + "# конец\n").encode("cp1251"))
+    raw = read_recording(path, channels=["Частота"])
+    assert raw.encoding == "cp1251" and raw.time_s.size == 20000
+    path.write_bytes(("t;Частота;Мощность\n" + rows).encode("cp1251") + b"\x98\n")
+    with pytest.raises(RecordingError, match="line 20002: byte 0x98 is not valid cp1251 \\(the "
+                       "encoding of the file's first"):
+        read_recording(path, channels=["Частота"])
+
+
+def test_duplicate_columns_matter_only_when_mapped(tmp_path):
+    path = tmp_path / "r.csv"
+    path.write_text("t;P;Q;P\n0;1;2;3\n1;2;3;4\n")
+    raw = read_recording(path, channels=["Q"])
+    assert list(raw.channels) == ["Q"]
+    assert "left out, not mapped: 'P' (columns 2, 4: one name)" in raw.notes
+    with pytest.raises(RecordingError, match="r.csv: channel 'P' is ambiguous: columns 2 and 4 "
+                       "are both named 'P'"):
+        read_recording(path, channels=["P"])
+
+
+def test_several_time_columns_are_ambiguous(tmp_path):
+    path = tmp_path / "r.csv"
+    path.write_text("time;t [ms];P\n0;0;1\n1;1000;2\n")
+    with pytest.raises(RecordingError, match="r.csv: several columns are named like a time "
+                       "\\('time', 't \\[ms\\]'\\): give the recording's time_channel"):
+        read_recording(path)
+    raw = read_recording(path, time_channel="t [ms]")
+    assert_allclose(raw.time_s, [0, 1]) and list(raw.channels) == ["time", "P"]

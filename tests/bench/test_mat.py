@@ -1,5 +1,9 @@
 """MAT recordings: v5 and v7.3, vectors, matrix with a time row, Simulink structures."""
 
+import struct
+import time
+import zlib
+
 import h5py
 import numpy as np
 import pytest
@@ -132,3 +136,168 @@ def test_bad_layouts(tmp_path):
     scipy.io.savemat(path, {"opvar": np.vstack([np.ones(9), np.arange(9.0)])})
     with pytest.raises(RecordingError, match="opvar\\[1\\] is not an increasing time row"):
         read_recording(path, time_channel="opvar[1]")
+
+
+# ----------------------------------------------------------------- time axes are never guessed
+
+TAU = np.arange(301) / 10.0
+SIG = {"P": 75 + 2 * np.sin(TAU), "gate": 300 + 10 * np.cos(TAU)}
+
+
+def test_the_only_increasing_vector_that_carries_the_mapped_channels(tmp_path):
+    path = tmp_path / "r.mat"
+    # y: two signals as rows; its first column [0.2, 1.45749] increases (a 0.79549 Hz "time")
+    y = np.vstack([0.2 + 0.01 * np.sin(TAU), 1.45749 + 0.0 * TAU])
+    scipy.io.savemat(path, {"y": y, "tau": TAU[:, None], **{k: v[:, None] for k, v in SIG.items()}})
+    raw = read_recording(path, channels=["P", "y[2]"])
+    assert_array_equal(raw.time_s, TAU)
+    assert_array_equal(raw.channels["y[2]"], y[1])
+    assert_array_equal(raw.channels["P"], SIG["P"])
+    assert "time 'tau' (no variable is named like a time: the only increasing vector or matrix " \
+           "row that fits the mapped channels)" in raw.notes[0]
+
+
+def test_several_fitting_time_axes_are_refused_with_the_candidates(tmp_path):
+    path = tmp_path / "r.mat"
+    scipy.io.savemat(path, {"tau": TAU, "n": np.arange(1.0, 302.0), **SIG})
+    with pytest.raises(RecordingError, match="r.mat: no variable is named like a time; the "
+                       "increasing vectors and matrix rows: tau \\(301 samples\\), n \\(301 "
+                       "samples\\), and each has the mapped channel 'P' on it: cannot tell which "
+                       "is the time; give the recording's time_channel"):
+        read_recording(path, channels=["P"])
+    raw = read_recording(path, time_channel="tau", channels=["P"])
+    assert_array_equal(raw.channels["n"], np.arange(1.0, 302.0))
+
+
+def test_no_increasing_vector_carries_the_mapped_channels(tmp_path):
+    path = tmp_path / "r.mat"
+    scipy.io.savemat(path, {"k": np.arange(5.0), **SIG})
+    with pytest.raises(RecordingError, match="r.mat: no variable is named like a time; the "
+                       "increasing vectors and matrix rows: k \\(5 samples\\), but none has the "
+                       "mapped channels 'P', 'gate' on it; give the recording's time_channel; "
+                       "variables: k \\(5\\), P \\(301\\), gate \\(301\\)"):
+        read_recording(path, channels=["P", "gate"])
+
+
+def test_a_named_time_of_another_length_than_the_mapped_channel(tmp_path):
+    path = tmp_path / "r.mat"
+    scipy.io.savemat(path, {"t": np.r_[0.0, 1.2571], "x": np.r_[1.0, 2.0], **SIG})
+    with pytest.raises(RecordingError, match="r.mat: channel 'P' is not on the time 't' \\(2 "
+                       "samples\\): 'P' is 301; give the recording's time_channel"):
+        read_recording(path, channels=["P"])
+    with pytest.raises(RecordingError, match="several time vectors \\(t, time\\): t \\(2 samples\\), "
+                       "time \\(301 samples\\), but none has the mapped channel 'Q'"):
+        scipy.io.savemat(path, {"t": np.r_[0.0, 1.0], "time": TAU, **SIG})
+        read_recording(path, channels=["Q"])
+    raw = read_recording(path, channels=["P"])  # of the two names, one fits
+    assert_array_equal(raw.time_s, TAU)
+    assert "by its name, the only one that fits the mapped channels" in raw.notes[0]
+
+
+def test_a_square_matrix_whose_row_and_column_both_increase(tmp_path):
+    path = tmp_path / "r.mat"
+    scipy.io.savemat(path, {"m": np.array([[0.0, 1.0, 2.0], [1.0, 5.0, 0.0], [2.0, 3.0, 9.0]])})
+    with pytest.raises(RecordingError, match="m\\[1\\] \\(row\\) \\(3 samples\\), m\\[1\\] "
+                       "\\(column\\) \\(3 samples\\), and each has a signal"):
+        read_recording(path)
+    with pytest.raises(RecordingError, match="m\\[1\\] is not one time axis: both row and column 1 "
+                       "of the square matrix 'm' increase"):
+        read_recording(path, time_channel="m[1]")
+
+
+# ----------------------------------------------------------------- odd and hostile files
+
+
+def _v73(path):
+    f = h5py.File(path, "w", userblock_size=512)
+    return f
+
+
+def _attr(ds, cls):
+    ds.attrs["MATLAB_class"] = np.bytes_(cls)
+    return ds
+
+
+def test_v73_odd_layouts_are_listed_and_ignored(tmp_path):
+    path = tmp_path / "odd.mat"
+    with _v73(path) as f:
+        _attr(f.create_dataset("time", data=T[None, :]), "double")
+        _attr(f.create_dataset("P", data=CH["P"][None, :]), "double")
+        _attr(f.create_dataset("G", data=(10 * CH["gate"]).astype(np.int16)[None, :]), "int16")
+        s = _attr(f.create_dataset("name", data=np.arange(6, dtype=np.uint32)[None, :]), "string")
+        s.attrs["MATLAB_object_decode"] = 3
+        cplx = np.zeros((1, T.size), dtype=[("real", "<f8"), ("imag", "<f8")])
+        _attr(f.create_dataset("Z", data=cplx), "double")
+        refs = f.create_group("#refs#")
+        a = _attr(refs.create_dataset("a", data=T[None, :]), "double")
+        cell = f.create_dataset("C", (1, 2), dtype=h5py.ref_dtype)
+        cell[0, 0] = a.ref
+        cell[0, 1] = a.ref
+        _attr(cell, "cell")
+        sp = f.create_group("S")
+        sp.attrs["MATLAB_class"] = np.bytes_("double")
+        sp.attrs["MATLAB_sparse"] = 3
+        sp.create_dataset("data", data=np.ones(2))
+        broken = f.create_dataset("B", (1, 1), dtype=h5py.ref_dtype)  # a null reference
+        _attr(broken, "cell")
+    raw = read_recording(path, channels=["P", "G"])
+    assert_array_equal(raw.channels["P"], CH["P"])
+    assert_array_equal(raw.channels["G"], (10 * CH["gate"]).astype(np.int16))
+    assert set(raw.channels) == {"P", "G"}
+    assert "(ignored: B, C, S, Z, name)" in raw.notes[0]  # h5py lists them by name
+    with pytest.raises(RecordingError, match="variables: B \\(unreadable: ValueError: .*\\), C "
+                       "\\(cell of 2\\), G \\(500\\), P \\(500\\), S \\(struct\\), Z "
+                       "\\(unreadable: HDF5 type .*\\), name \\(unreadable: MATLAB class string\\)"):
+        read_recording(path, time_channel="clock")
+
+
+def test_declared_sizes_beyond_the_file_are_refused_before_loading(tmp_path, monkeypatch):
+    path = tmp_path / "bomb.mat"
+    with _v73(path) as f:  # 3.2 GB of fill values declared, no chunk written
+        _attr(f.create_dataset("x", shape=(20000, 20000), dtype="f8", chunks=(100, 100),
+                               compression="gzip"), "double")
+        _attr(f.create_dataset("t", data=T[None, :]), "double")
+    assert path.stat().st_size < 20000
+    start = time.perf_counter()
+    with pytest.raises(RecordingError, match="bomb.mat: variable 'x' declares 20000x20000 values "
+                       "\\(3052 MB\\) in a file of .* kB: more than it can hold"):
+        read_recording(path)
+    assert time.perf_counter() - start < 1.0
+    # v5: a compressed variable of 2000 x 2000 zeros (31 MB) in 31 kB, against a limit of
+    # 200 times the file's size and at least 1 MB (256 MB in use: it would take longer)
+    import campaign.bench.mat as reader
+
+    monkeypatch.setattr(reader, "MIN_LIMIT_BYTES", 2**20)
+    path = tmp_path / "bomb5.mat"
+    n = 2000
+    payload = (struct.pack("<II", 6, 8) + struct.pack("<II", 6, 0)
+               + struct.pack("<II", 5, 8) + struct.pack("<ii", n, n)
+               + struct.pack("<II", 1, 1) + b"x" + b"\0" * 7
+               + struct.pack("<II", 9, 8 * n * n))
+    z = zlib.compressobj(9)
+    body = z.compress(struct.pack("<II", 14, len(payload) + 8 * n * n) + payload)
+    block = bytes(1 << 22)
+    for _ in range(8 * n * n // len(block)):
+        body += z.compress(block)
+    body += z.compress(bytes(8 * n * n % len(block))) + z.flush()
+    header = b"MATLAB 5.0 MAT-file".ljust(116) + b"\0" * 8 + struct.pack("<H", 0x0100) + b"IM"
+    path.write_bytes(header + struct.pack("<II", 15, len(body)) + body)
+    assert scipy.io.whosmat(path) == [("x", (n, n), "double")]
+    with pytest.raises(RecordingError, match="bomb5.mat: variable 'x' declares 2000x2000 values "
+                       "\\(31 MB\\) in a file of 3. kB: more than it can hold"):
+        read_recording(path)
+
+
+def test_nan_in_a_mat_time_and_time_going_back(tmp_path):
+    path = tmp_path / "r.mat"
+    t = T.copy()
+    t[100] = np.nan
+    scipy.io.savemat(path, {"time": t, "P": CH["P"]})
+    with pytest.raises(RecordingError, match="r.mat: time 'time' is not a number at sample 101 "
+                       "\\(after t = 0.99 s\\)"):
+        read_recording(path)
+    t[100] = 0.5
+    scipy.io.savemat(path, {"time": t, "P": CH["P"]})
+    with pytest.raises(RecordingError, match="time 'time' is not monotonic: it goes back at "
+                       "sample 101"):
+        read_recording(path)
