@@ -23,8 +23,13 @@ beyond what the file can hold is refused before anything is allocated.
 
 from __future__ import annotations
 
+import faulthandler
 import math
+import os
 import re
+import signal
+import time
+import warnings
 from collections.abc import Collection
 from pathlib import Path
 
@@ -43,6 +48,9 @@ MAX_EXPANSION = 200
 """A variable may hold this many times the file's size in memory (compression)..."""
 MIN_LIMIT_BYTES = 256 * 2**20
 """...and at least this much: beyond both, its declared size is not believed."""
+PROBE_S = 30.0
+PROBE_S_PER_MB = 2.0
+"""How long a MAT v5 file may take to read before it counts as a hang [s, s per MB]."""
 _NUMERIC_CLASSES = {"double", "single", "logical", "int8", "uint8", "int16", "uint16", "int32",
                     "uint32", "int64", "uint64"}
 _CLASS_BYTES = {"double": 8, "int64": 8, "uint64": 8, "single": 4, "int32": 4, "uint32": 4,
@@ -114,8 +122,65 @@ def _load_v73(path: Path) -> dict:
     return out
 
 
-def load_variables(path: Path) -> tuple[dict, str]:
-    """The variables of a MAT-file (structs as dicts, vectors squeezed) and its version.
+def _read_v5(path: Path) -> dict:
+    """scipy's reading of a v4-v7 MAT-file, once every variable's declared size is believable."""
+    import scipy.io
+
+    for name, shape, cls in scipy.io.whosmat(path):
+        err = _too_big(path, name, shape, _CLASS_BYTES.get(cls, 0))
+        if err is not None:
+            raise err
+    return scipy.io.loadmat(path, simplify_cells=True)
+
+
+def _probe(path: Path) -> None:
+    """Read the file once in a forked child: scipy's MAT v5 reader ends the process (SIGSEGV,
+    SIGBUS) on some corrupt files (a data tag of an unknown type, a complex flag without its
+    imaginary part...); a crash or a hang of the child is an error here instead.
+
+    Where ``os.fork`` does not exist (Windows) the file is read without this guard.
+    """
+    if not hasattr(os, "fork"):
+        return
+    import scipy.io  # noqa: F401 - imported before the fork, not in the child
+
+    pid = os.fork()
+    if pid == 0:  # the child: read, and leave without cleaning up the parent's state
+        try:
+            faulthandler.disable()  # a crash here is reported by the parent, in one line
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.dup2(devnull, 2)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                _read_v5(path)
+        except BaseException:  # the parent reads it again and reports
+            pass
+        finally:
+            os._exit(0)
+    limit_s = PROBE_S + PROBE_S_PER_MB * path.stat().st_size / 2**20
+    start = time.monotonic()
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() - start > limit_s:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            raise RecordingError(
+                f"{path}: scipy does not finish reading the MAT-file in {limit_s:.0f} s: corrupt?"
+            )
+        time.sleep(0.002)
+    if os.WIFSIGNALED(status):
+        raise RecordingError(
+            f"{path}: the MAT-file is corrupt: scipy's reader crashes on it "
+            f"({signal.Signals(os.WTERMSIG(status)).name})"
+        )
+
+
+def load_variables(path: Path) -> tuple[dict, str, list[str]]:
+    """The variables of a MAT-file (structs as dicts, vectors squeezed), its version and the
+    reader's warnings.
 
     A variable whose declared size is far beyond what the file can hold is refused before
     anything is allocated; one that cannot be read is kept as unreadable (listed, not used).
@@ -125,7 +190,10 @@ def load_variables(path: Path) -> tuple[dict, str]:
     kind = describe_content(head)
     if head[512:516] == b"\x89HDF" or head.startswith(b"\x89HDF"):
         try:
-            return _load_v73(path), "7.3"
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                variables = _load_v73(path)
+            return variables, "7.3", _warned(caught)
         except RecordingError:
             raise
         except Exception as err:  # h5py raises OSError, KeyError...
@@ -136,15 +204,12 @@ def load_variables(path: Path) -> tuple[dict, str]:
         raise RecordingError(f"{path}: not a MAT-file: it is text (a CSV renamed .mat?)")
     if kind not in ("a MATLAB MAT-file", "binary data"):
         raise RecordingError(f"{path}: not a MAT-file: it looks like {kind}")
-    import scipy.io
 
+    _probe(path)
     try:
-        listed = scipy.io.whosmat(path)
-        for name, shape, cls in listed:
-            err = _too_big(path, name, shape, _CLASS_BYTES.get(cls, 0))
-            if err is not None:
-                raise err
-        data = scipy.io.loadmat(path, simplify_cells=True)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            data = _read_v5(path)
     except RecordingError:
         raise
     except NotImplementedError as err:  # v7.3 without the HDF5 signature where expected
@@ -154,7 +219,11 @@ def load_variables(path: Path) -> tuple[dict, str]:
             f"{path}: not a MAT-file scipy can read ({type(err).__name__}: {err})"
         ) from None
     version = "5" if kind == "a MATLAB MAT-file" else "4"
-    return {k: v for k, v in data.items() if not k.startswith("__")}, version
+    return {k: v for k, v in data.items() if not k.startswith("__")}, version, _warned(caught)
+
+
+def _warned(caught) -> list[str]:
+    return list(dict.fromkeys(f"the reader warns: {w.message}" for w in caught))
 
 
 # ----------------------------------------------------------------- layouts
@@ -186,7 +255,8 @@ def _vector(v) -> np.ndarray | None:
 
 
 def _increasing(v: np.ndarray) -> bool:
-    return v.size >= 2 and bool(np.all(np.diff(v) > 0))
+    with np.errstate(invalid="ignore"):  # inf - inf
+        return v.size >= 2 and bool(np.all(np.diff(v) > 0))
 
 
 def _describe(v) -> str:
@@ -379,7 +449,7 @@ def read_mat(
     length), that one, with a note. Several such candidates, or none, are an error that lists
     them: a time axis is never guessed among several.
     """
-    variables, version = load_variables(path)
+    variables, version, warned = load_variables(path)
     if not variables:
         raise RecordingError(f"{path}: the MAT-file holds no variables")
     listing = ", ".join(f"{k} ({_describe(v)})" for k, v in variables.items())
@@ -426,7 +496,7 @@ def read_mat(
                     f"time_channel"
                 )
     notes = [f"MAT v{version}: time {tlabel!r} ({layout.how}), {len(channels)} channels"
-             + (f" (ignored: {', '.join(layout.ignored)})" if layout.ignored else "")]
+             + (f" (ignored: {', '.join(layout.ignored)})" if layout.ignored else ""), *warned]
     return RawRecording(
         path=path, format="mat", time_s=time_s, channels=channels,
         units=dict.fromkeys(channels), trigger_time_s=None, notes=notes,

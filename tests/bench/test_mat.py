@@ -1,5 +1,6 @@
 """MAT recordings: v5 and v7.3, vectors, matrix with a time row, Simulink structures."""
 
+import os
 import struct
 import time
 import zlib
@@ -300,4 +301,19 @@ def test_nan_in_a_mat_time_and_time_going_back(tmp_path):
     scipy.io.savemat(path, {"time": t, "P": CH["P"]})
     with pytest.raises(RecordingError, match="time 'time' is not monotonic: it goes back at "
                        "sample 101"):
+        read_recording(path)
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="the crash guard needs os.fork")
+@pytest.mark.parametrize("offset, value", [(145, 0x08), (176, 0x00), (144, 5)])
+def test_a_corrupt_file_that_crashes_scipys_reader_is_one_error(tmp_path, offset, value):
+    """One byte of the first variable: the complex flag without an imaginary part, the type of
+    its data tag, its class (sparse): scipy's v5 reader ends the process on each."""
+    path = write_mat(tmp_path / "r.mat", T, CH)
+    data = bytearray(path.read_bytes())
+    assert data[128] == 14 and data[144] == 6 and data[176] == 9  # miMATRIX, double, miDOUBLE
+    data[offset] = value
+    path.write_bytes(bytes(data))
+    with pytest.raises(RecordingError, match="r.mat: the MAT-file is corrupt: scipy's reader "
+                       "crashes on it \\(SIG(SEGV|BUS)\\)"):
         read_recording(path)

@@ -146,7 +146,11 @@ def test_matlab_written_mat_files_without_a_time_are_refused(name):
 
 
 @pytest.mark.skipif(not SCIPY_MAT.is_dir(), reason="scipy installed without its test data")
-def test_every_mat_file_of_scipys_tests_reads_or_is_one_clean_error():
+def test_every_mat_file_of_scipys_tests_reads_or_is_one_clean_error(monkeypatch):
+    import campaign.bench.mat as reader
+
+    # scipy reads its own test files without crashing: no need of the forked probe (30 ms each)
+    monkeypatch.setattr(reader, "_probe", lambda path: None)
     files = sorted(SCIPY_MAT.glob("*.mat"))
     assert len(files) > 50
     read = 0
