@@ -299,8 +299,10 @@ def check_cfg(path: Path, text: str) -> CfgLayout:
             problem = _stamp_problem(m.groups(), layout)
             if problem:
                 problem = f"{line.strip()!r} is {problem}"
-            elif not (m.group(7) or "")[1:]:  # no fraction of a second: the package needs one
-                out[pos - 1] = line.rstrip().removesuffix(".") + ".0"
+            else:  # as the package's pattern wants it: 2-digit minutes, a fraction of a second
+                a, b, year, hh, mm, ss = m.groups()[:6]
+                out[pos - 1] = (f"{int(a):02d}/{int(b):02d}/{year},{int(hh):02d}:{int(mm):02d}:"
+                                f"{int(ss):02d}.{(m.group(7) or '.')[1:] or '0'}")
         if problem:
             out[pos - 1] = ""
             notes.append(f"line {pos}: the {what} time stamp {problem}: no trigger from the cfg")

@@ -418,6 +418,8 @@ def _detect(path, data, wanted, reading, encoding) -> Decoded:
         if enc == "utf-8" and all(w in read[enc] for w in want):
             return Decoded(decoded[enc], enc)  # UTF-8 first: by chance it rarely decodes
     fits = [enc for enc in read if all(w in read[enc] for w in want)] if want else []
+    mapped = (f"the mapped channel {want[0]!r} is" if len(want) == 1 else
+              f"the mapped channels {', '.join(map(repr, want))} are")
     if fits:
         results = {enc: tuple(read[enc][w] for w in want) for enc in fits}
         distinct = list(dict.fromkeys(results.values()))
@@ -426,8 +428,8 @@ def _detect(path, data, wanted, reading, encoding) -> Decoded:
             k = next(i for i, (a, b) in enumerate(zip(results[first], results[other], strict=True))
                      if a != b)
             raise RecordingError(
-                f"{path}: cannot tell the text encoding: the mapped channels are found under "
-                f"{', '.join(fits)}, but they read differently (channel {want[k]!r}: "
+                f"{path}: cannot tell the text encoding: {mapped} found under "
+                f"{', '.join(fits)}, but read differently (channel {want[k]!r}: "
                 f"{results[first][k]} under {first}, {results[other][k]} under {other}); give "
                 f"the recording's encoding (one of {', '.join(fits)})"
             )
@@ -436,8 +438,7 @@ def _detect(path, data, wanted, reading, encoding) -> Decoded:
         listed = ", ".join(also[:3]) + (f" and {len(also) - 3} more" if len(also) > 3 else "")
         return Decoded(
             decoded[enc], enc,
-            f"text is not UTF-8: read as {enc}, under which the mapped channels "
-            f"{', '.join(map(repr, want))} are found"
+            f"text is not UTF-8: read as {enc}, under which {mapped} found"
             + (f" (and alike under {listed}; other names may read differently there: give "
                f"the recording's encoding to choose)" if also else ""),
         )

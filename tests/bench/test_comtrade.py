@@ -289,7 +289,7 @@ def test_ascii_names_with_a_non_utf8_unit_are_ambiguous_unless_the_plan_says(tmp
     cfg, _ = write_comtrade(tmp_path / "u.cfg", T, {"P": CH["P"], "F": CH["freq"]},
                             {"P": "МВт"}, encoding="cp1251")
     with pytest.raises(RecordingError, match="u.cfg: cannot tell the text encoding: the mapped "
-                       "channels are found under cp1251, cp1252.* but they read differently "
+                       "channel 'P' is found under cp1251, cp1252.* but read differently "
                        "\\(channel 'P': analog channel 1 in 'МВт' under cp1251, analog channel 1 "
                        "in '.*' under cp1252\\); give the recording's encoding"):
         read_recording(cfg, channels=["P"])
@@ -370,6 +370,11 @@ def test_time_stamps_without_a_fraction_or_with_an_impossible_date(tmp_path):
     with pytest.raises(TypeError):
         _package(cfg)  # the package needs a fraction of a second
     assert read_recording(cfg).trigger_time_s == pytest.approx(2.0)
+    lines[8:10] = ["1/1/2000,0:0:0", "1/1/2000,0:0:1.5"]  # the package wants 2-digit minutes
+    cfg.write_text("\r\n".join(lines), newline="")
+    with pytest.raises(TypeError):
+        _package(cfg)
+    assert read_recording(cfg).trigger_time_s == pytest.approx(1.5)
     lines[8] = "31/02/2000,00:00:00.0"
     cfg.write_text("\r\n".join(lines), newline="")
     raw = read_recording(cfg)

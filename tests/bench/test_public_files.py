@@ -34,7 +34,7 @@ def package(cfg, encoding="utf-8"):
 def primary(ch, values, time_s):
     """The package's values of a channel as this project documents them: secondary values
     times the ratio, a skewed channel interpolated back onto the record's time."""
-    v = values * ch.primary / ch.secondary if ch.pors.strip().upper() == "S" else values
+    v = values * (ch.primary / ch.secondary) if ch.pors.strip().upper() == "S" else values
     return np.interp(time_s, time_s + ch.skew * 1e-6, v) if ch.skew else v
 
 
