@@ -241,15 +241,6 @@ def check_time(path: Path, time_s: np.ndarray, what: str = "time") -> None:
         )
 
 
-def check_names(path: Path, names: list[str], what: str = "channel") -> None:
-    """Raise if a channel name appears twice."""
-    seen = set()
-    for name in names:
-        if name in seen:
-            raise RecordingError(f"{path}: {what} name {name!r} appears twice")
-        seen.add(name)
-
-
 def duplicated(
     path: Path, names: list[str], wanted: Collection[str] | None, what: str
 ) -> dict[str, list[int]]:
@@ -388,7 +379,10 @@ def decode_text(
 
 def _detect(path, data, wanted, reading, encoding) -> Decoded:
     if encoding is not None:
-        name = codec_name(encoding)
+        try:
+            name = codec_name(encoding)
+        except ValueError as err:
+            raise RecordingError(f"{path}: {err}") from None
         text = _strict(path, data, "utf-8-sig" if name == "utf-8" else name,
                        "the recording's encoding")
         return Decoded(text, name, f"text read as {name} (the recording's encoding)")

@@ -304,7 +304,7 @@ def test_a_plan_encoding_that_does_not_decode_is_an_error(tmp_path):
     with pytest.raises(RecordingError, match="zh.cfg: line 3: byte 0x.. is not valid utf-8 \\(the "
                        "recording's encoding\\)"):
         read_recording(cfg, encoding="utf-8")
-    with pytest.raises(ValueError, match="unknown text encoding 'klingon'"):
+    with pytest.raises(RecordingError, match="zh.cfg: unknown text encoding 'klingon'"):
         read_recording(cfg, encoding="klingon")
 
 
