@@ -19,9 +19,7 @@ import numpy as np
 
 from . import frequency as fr
 from . import step as st
-
-STEP_KINDS = {"frequency_step", "frequency_ramp", "gate_ramp", "load_step", "file"}
-POWER_SIGNALS = ("TU_pelec", "TU_pmec", "pmec")
+from .scope import POWER_SIGNALS, STEP_KINDS
 
 
 @dataclass
@@ -156,8 +154,8 @@ def _sweep_family(t, s, test, plan, out, notes):
                                           d.end_hz, d.sweep_duration_s)
     out["sweep"] = fam
     out["phase_inversions_hz"] = {k: fr.phase_inversions_hz(v) for k, v in fam.items()}
-    if "TU_pelec" in fam:
-        # the peak located on a fine frequency grid
+    if "TU_pelec" in fam and d.end_hz > 0.1:
+        # the peak located on a fine frequency grid, from 0.1 Hz
         fine = fr.sweep_response(t, error, s["TU_pelec"], test.start_s, max(d.start_hz, 0.1),
                                  d.end_hz, points_per_decade=400)
         res = fr.resonance_hz(fine)
@@ -262,7 +260,8 @@ METRICS: dict[str, tuple[Callable, str, str]] = {
     "stop_time_s": (lambda a, sig: a.figures.get("stop_time_s"), "s",
                     "when the disturbance was stopped at a frequency limit"),
 }
-"""Metric name -> (function(analysis, signal), unit, definition)."""
+"""Metric name -> (function(analysis, signal), unit, definition); where each is computed:
+:data:`~campaign.analysis.scope.METRIC_SCOPE`."""
 
 
 def judge(expectation, analysis) -> dict:

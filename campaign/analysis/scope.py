@@ -1,0 +1,60 @@
+"""Where each metric of the analysis can be computed: the tests' families and the signals.
+
+Kept apart from :mod:`campaign.analysis.results` (and its SciPy) so that the plan can check
+its anticipated results when it loads, at no cost: :func:`families` mirrors the dispatch of
+:func:`~campaign.analysis.results.analyse_test`, and :data:`METRIC_SCOPE` has one entry per
+metric of :data:`~campaign.analysis.results.METRICS`, in the same order.
+"""
+
+from __future__ import annotations
+
+STEP_KINDS = {"frequency_step", "frequency_ramp", "gate_ramp", "load_step", "file"}
+POWER_SIGNALS = ("TU_pelec", "TU_pmec", "pmec")
+STEP_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "pmec", "Sim_pelec")
+"""The signals whose step figures a step-family test gets (``results._step_family``)."""
+RESPONSE_SIGNALS = ("pid_out", "gate", "TU_pelec", "TU_pmec")
+"""The outputs whose sinus response is measured."""
+
+
+def families(kind: str, mode: str) -> set[str]:
+    """The families of figures :func:`~campaign.analysis.results.analyse_test` computes for a
+    test's disturbance kind and mode."""
+    out = {"any"}
+    if kind in STEP_KINDS:
+        out.add("step")
+        if kind != "gate_ramp":
+            out.add("droop")
+    if mode == "closed_loop":
+        out.add("closed_loop")
+    if kind == "frequency_sweep":
+        out.add("sweep")
+    if kind == "sinus":
+        out.add("sinus")
+    return out
+
+
+METRIC_SCOPE: dict[str, tuple[str, tuple[str, ...] | None, bool]] = {
+    "steady_state_change": ("step", STEP_SIGNALS, True),
+    "initial_value": ("step", STEP_SIGNALS, True),
+    "final_value": ("step", STEP_SIGNALS, True),
+    "min_value": ("any", None, True),
+    "max_value": ("any", None, True),
+    "dead_time_s": ("step", STEP_SIGNALS, True),
+    "rise_time_s": ("step", STEP_SIGNALS, True),
+    "overshoot_pct": ("step", STEP_SIGNALS, True),
+    "settling_time_s": ("step", STEP_SIGNALS, True),
+    "immediate_jump": ("step", ("pid_out",), False),
+    "rate_of_change": ("step", ("pid_out", "gate"), False),
+    "water_hammer_depth": ("step", POWER_SIGNALS, True),
+    "water_hammer_pct": ("step", POWER_SIGNALS, True),
+    "water_hammer_duration_s": ("step", POWER_SIGNALS, True),
+    "resonance_hz": ("sweep", ("TU_pelec",), False),
+    "sinus_gain": ("sinus", RESPONSE_SIGNALS, True),
+    "sinus_phase_deg": ("sinus", RESPONSE_SIGNALS, True),
+    "stable": ("closed_loop", ("freq_dev",), False),
+    "droop_pu": ("droop", None, False),
+    "stop_time_s": ("closed_loop", ("freq_dev",), False),
+}
+"""Metric -> (the family of :func:`families` a test needs, the signals it can be computed on
+(None: any), whether it needs one). The plan checks its anticipated results against it when
+it loads."""
