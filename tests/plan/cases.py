@@ -84,8 +84,8 @@ def line_of(text: str, pattern: str, occurrence: int = 0) -> int:
 @dataclass(frozen=True)
 class BadPlan:
     id: str
-    edit: Callable[[str], str] | None
-    """Example text -> bad text; None: no file at all."""
+    edit: Callable[[str], str | bytes] | None
+    """Example text -> bad text (or bytes, written as they are); None: no file at all."""
     key: str | None
     """Key path the message names, e.g. ``unit.rated_flow_m3s``."""
     line: tuple[str, int] | int | None
@@ -99,6 +99,9 @@ class BadPlan:
         if self.edit is None:
             return path, None
         text = self.edit(example_text())
+        if isinstance(text, bytes):
+            path.write_bytes(text)
+            return path, None
         path.write_text(text, encoding="utf-8")
         return path, text
 
@@ -137,6 +140,28 @@ def characteristics(block: str) -> Callable[[str], str]:
         return new
 
     return edit
+
+
+def in_test(number: int, old: str, new: str) -> Callable[[str], str]:
+    """An edit replacing the first ``old`` inside test #number's entry (which must hold it)."""
+
+    def edit(text: str) -> str:
+        start = text.index(f"  - number: {number}\n")
+        end = text.find("\n  - number: ", start + 1)
+        end = len(text) if end < 0 else end
+        block = text[start:end]
+        assert old in block, f"{old!r} is not in test #{number}"
+        return text[:start] + block.replace(old, new, 1) + text[end:]
+
+    return edit
+
+
+def alias_bomb(levels: int = 9) -> str:
+    """A "billion laughs": each list holds its predecessor ten times (10**levels values)."""
+    lines = ["a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
+    for i in range(1, levels):
+        lines.append(f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]")
+    return "\n".join(lines) + "\n"
 
 
 def drop_section(name: str) -> Callable[[str], str]:
@@ -381,5 +406,65 @@ BAD_PLANS = [
         None,
         None,
         r"no such plan file; expected the path of a plan's YAML file$",
+    ),
+    # ------------------------------------------------ size, shape and encoding
+    BadPlan(  # MemoryError after 38 s
+        "alias_bomb",
+        lambda text: alias_bomb() + text,
+        "a4[7]",
+        (r"^a4:", 0),
+        r"the aliases expand the plan to more than 100,000 values; expected at most 100,000 keys, "
+        r"values and list items in all",
+    ),
+    BadPlan(
+        "deep_nesting",
+        replace("  rated_mva: 100\n", "  rated_mva: " + "[" * 100 + "]" * 100 + "\n"),
+        "unit.rated_mva" + "[0]" * 30,
+        (r"^  rated_mva: \[\[", 0),
+        r"the plan nests more than 32 mappings and lists deep here; expected a plan's few levels",
+    ),
+    BadPlan(  # RecursionError in the Python parser; libyaml stops at 1000 levels
+        "very_deep_nesting",
+        replace("  rated_mva: 100\n", "  rated_mva: " + "[" * 50_000 + "]" * 50_000 + "\n"),
+        None,
+        (r"^  rated_mva: \[\[", 0),
+        r"YAML syntax error: exceeded maximum nesting depth .*expected a plan's few levels of keys "
+        r"and lists, at most 32\)$",
+    ),
+    BadPlan(  # the parser exhausted the memory
+        "oversized_file",
+        lambda text: text + ("# padding\n" * 500_000),
+        None,
+        None,
+        r"the file is 5,0\d\d,\d\d\d bytes, more than the 4,000,000 bytes a plan may have; expected "
+        r"a plan's YAML text",
+    ),
+    BadPlan(
+        "binary_file",
+        lambda text: b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR" + bytes(range(256)),
+        None,
+        3,
+        r"cannot read the plan: byte 8 is NUL, so it is a binary file; expected a UTF-8 text file$",
+    ),
+    BadPlan(
+        "utf16_file",
+        lambda text: text.encode("utf-16"),
+        None,
+        1,
+        r"cannot read the plan: it is UTF-16 or UTF-32 text .*; expected a UTF-8 text file$",
+    ),
+    BadPlan(
+        "yaml_scalar",
+        lambda text: "just some words\n",
+        "(top level)",
+        1,
+        r"the file is a YAML string; expected a plan: a YAML mapping",
+    ),
+    BadPlan(
+        "control_character_in_the_file",
+        replace("  rated_mva: 100\n", "  rated_mva: 100\x07\n"),
+        None,
+        (r"rated_mva: 100", 0),
+        r"YAML syntax error: the character U\+0007 at column 17 is not allowed in YAML",
     ),
 ]

@@ -105,8 +105,9 @@ def test_key_path_inside_a_list_of_mappings():
 def test_not_utf8(tmp_path):
     path = tmp_path / "latin1.yaml"
     path.write_bytes(example_text().replace("Unit 1", "Unit \u00e9").encode("latin-1"))
-    with pytest.raises(PlanError, match=rf"^{re.escape(str(path))}: cannot read the plan: byte \d+ "
-                       r"is not UTF-8; expected a UTF-8 text file$"):
+    line = line_of(example_text(), "Unit 1")
+    with pytest.raises(PlanError, match=rf"^{re.escape(str(path))}:{line}: cannot read the plan: "
+                       r"byte \d+ is not UTF-8; expected a UTF-8 text file$"):
         load_plan(path)
 
 
