@@ -36,6 +36,35 @@ Every key carries its unit in its name. Per unit is a unit, with one base per qu
 
 `plans/example.yaml` is a complete example. The sections and their keys follow; a key
 without a default is required.
+
+## What is checked when the plan loads
+
+Everything a later command (`run`, `validate`, `report`) needs is checked by `campaign plan`,
+so that no later command fails on a value the plan accepted:
+
+- **Types, strictly.** A number is a number: `true`, `yes` or `'2.0'` are refused where a
+  number is expected (`1e-3` written without quotes is a number); `true`/`false` where a
+  yes-or-no is expected; a name is a text (quote `'1'` or `'NO'`); a date is an unquoted
+  `YYYY-MM-DD`.
+- **Ranges.** Every number lies within the physical range of its key (the *range* column
+  below; `[a, b]` includes the ends, `(a, b]` excludes `a`); NaN and infinity are refused.
+- **Texts.** Names and titles are printable text on one line (no control characters), of at
+  most 200 characters; an anticipated result's text at most 2000. A disturbance file is
+  relative to the plan's folder and stays inside it.
+- **Cross-field checks.** The rated turbine power is 0.5 to 2 times rho g Qr Hr eta and 0.2
+  to 2 times the rated MVA; gross heads are 0.2 to 2 times the rated net head; each test's
+  record holds at least 3 samples before the disturbance and 3 from it on, at most
+  2,000,000 samples and 20,000,000 integration steps; the filter's cut-off, a sweep's end
+  and a sinus' frequency are below the record's Nyquist frequency
+  (`simulation.sample_rate_hz / 2`); a sinus lasts at least 2 periods; an anticipated
+  result names a metric the analysis computes, on a signal it is computed on, for a test of
+  its kind; a load step leaves a positive load.
+- **Size.** A plan file is at most 4 MB, checked before it is read, and UTF-8 text; it
+  expands to at most 100,000 keys, values and list items (aliases count each time they are
+  used) and nests at most 32 levels deep.
+
+An operating point the unit cannot reach is found by `campaign plan` when it computes each
+test's initial conditions.
 """
 
 
@@ -59,6 +88,71 @@ def _type_name(annotation) -> str:
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return f"[{annotation.__name__}](#{annotation.__name__.lower()})"
     return getattr(annotation, "__name__", str(annotation))
+
+
+_BOUNDS = {"ge": ("[", None), "gt": ("(", None), "le": (None, "]"), "lt": (None, ")")}
+
+
+def _constraints(metadata) -> dict:
+    """The bounds and the longest length among pydantic metadata (annotated_types)."""
+    out = {}
+    for m in metadata:
+        for name in ("ge", "gt", "le", "lt", "max_length"):
+            value = getattr(m, name, None)
+            if value is not None:
+                out[name] = value
+        if hasattr(m, "metadata"):  # a FieldInfo inside Annotated
+            out.update(_constraints(m.metadata))
+    return out
+
+
+def _number(x) -> str:
+    return f"{x:g}" if isinstance(x, int | float) else str(x)
+
+
+def _interval(c: dict) -> str:
+    lo = ("[", c["ge"]) if "ge" in c else ("(", c["gt"]) if "gt" in c else None
+    hi = (c["le"], "]") if "le" in c else (c["lt"], ")") if "lt" in c else None
+    if lo and hi:
+        return f"{lo[0]}{_number(lo[1])}, {_number(hi[0])}{hi[1]}"
+    if lo:
+        return (">= " if lo[0] == "[" else "> ") + _number(lo[1])
+    if hi:
+        return ("<= " if hi[1] == "]" else "< ") + _number(hi[0])
+    return ""
+
+
+def _range(field) -> str:
+    """A key's accepted range: its bounds, a list's items' bounds and length, a text's length."""
+    own = _constraints(field.metadata)
+    annotation = field.annotation
+    while True:  # strip Optional and Annotated, collecting their constraints
+        origin = typing.get_origin(annotation)
+        if origin is typing.Annotated:
+            own.update(_constraints(typing.get_args(annotation)[1:]))
+            annotation = typing.get_args(annotation)[0]
+        elif origin in (typing.Union, types.UnionType):
+            args = [a for a in typing.get_args(annotation) if a is not type(None)]
+            if len(args) != 1:
+                break
+            annotation = args[0]
+        else:
+            break
+    parts = []
+    if typing.get_origin(annotation) is list:
+        (item,) = typing.get_args(annotation)
+        inner = _constraints(typing.get_args(item)[1:]) if typing.get_origin(item) is \
+            typing.Annotated else {}
+        if _interval(inner):
+            parts.append(f"each {_interval(inner)}")
+        if "max_length" in own:
+            parts.append(f"at most {_number(own['max_length'])} items")
+    elif annotation is str:
+        if "max_length" in own:
+            parts.append(f"at most {_number(own['max_length'])} characters")
+    elif _interval(own):
+        parts.append(_interval(own))
+    return "; ".join(parts)
 
 
 def _models(annotation, seen: list) -> None:
@@ -100,11 +194,12 @@ def plan_format_markdown() -> str:
         doc = (model.__doc__ or "").strip()
         if doc:
             lines.append(doc + "\n")
-        lines.append("| key | type | default | meaning |")
-        lines.append("| --- | --- | --- | --- |")
+        lines.append("| key | type | range | default | meaning |")
+        lines.append("| --- | --- | --- | --- | --- |")
         for name, field in model.model_fields.items():
             desc = (field.description or "").replace("|", "\\|")
-            lines.append(f"| `{name}` | {_type_name(field.annotation)} | {_default(field)} | {desc} |")
+            lines.append(f"| `{name}` | {_type_name(field.annotation)} | {_range(field)} | "
+                         f"{_default(field)} | {desc} |")
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 

@@ -11,22 +11,36 @@ quantity throughout the project:
 * gate: **servomotor stroke**, 0 pu at ``stroke_closed_mm`` and 1 pu at ``stroke_open_mm``;
 * generator reactances and the inertia constant as the manufacturer gives them, on
   **rated MVA** (``unit.rated_mva``); the simulator converts them.
+
+Every value a later command needs is checked here, when the plan loads: the types strictly
+(a boolean or a text is not a number), every number within physical bounds (no NaN, no
+infinity), texts printable and of a sane length, and the cross-field checks of the models'
+validators (a filter below the record's Nyquist frequency, a record that holds the samples
+its analysis needs, anticipated results the analysis can compute...).
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+import difflib
+import math
+import re
+from pathlib import PurePosixPath, PureWindowsPath
 from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
+    StringConstraints,
     field_validator,
     model_validator,
 )
 
+from ..analysis.scope import METRIC_SCOPE, families
+from ..model.hydraulics import G_M_S2, tank_filling_time_s
 from ..model.hydraulics import water_starting_time_s as _tw_from_conduits
 
 SIGNALS = (
@@ -44,13 +58,110 @@ SIGNALS = (
 )
 """The simulator's and the bench's signals, by their bench names (units: pu)."""
 
+METRICS = tuple(METRIC_SCOPE)
+"""The metrics an anticipated result can check (:data:`campaign.analysis.results.METRICS`)."""
+
 Feedback = Literal["gate", "pid_output", "power"]
 PositiveFloat = Annotated[float, Field(gt=0)]
 NonNegativeFloat = Annotated[float, Field(ge=0)]
 
+# ----------------------------------------------------------------- limits a later command needs
+
+MAX_RECORD_S = 10_800.0
+"""Longest record, ramp, sweep or sinus [s] (3 h)."""
+MAX_STEPS = 20_000_000
+"""Most integration steps in one test (``duration_s / simulation.step_s``): a few seconds of
+the compiled loop."""
+MAX_SAMPLES = 2_000_000
+"""Most samples in one test's record (``duration_s x simulation.sample_rate_hz``): the trace
+of eleven signals stays under 200 MB."""
+MIN_SAMPLES_BEFORE = 3
+"""Samples the record needs before the disturbance: the analysis measures every change from
+the level (and the noise) before it."""
+MIN_SAMPLES_AFTER = 3
+"""Samples the record needs from the disturbance on."""
+MIN_SINUS_PERIODS = 2
+"""Periods of a sinus the record needs after its start: the analysis fits whole cycles after
+the first (the transient)."""
+HEAD_RATIO = (0.2, 2.0)
+"""Gross heads the model takes, as a fraction of the rated net head."""
+POWER_CHECK = (0.5, 2.0)
+"""Accepted ratio of the rated turbine power to rho g Qr Hr eta (a unit's error is 1000x)."""
+DATES = (_dt.date(1950, 1, 1), _dt.date(2199, 12, 31))
+"""Campaign dates the planning printout can lay out."""
+
+# shared bounds, declared once (a governor's setting and its per-test override)
+_GAIN = {"ge": 0, "le": 100}
+_FILTER_S = {"gt": 0, "le": 10}  # a filter's time constant that divides
+_LAG_S = {"ge": 0, "le": 60}  # a lag that may be absent (0)
+_DROOP = {"ge": 0, "le": 1}
+_DEAD_BAND = {"ge": 0, "le": 0.1}
+_FREQ_PU = {"ge": -0.2, "le": 0.2}  # an injected or offset frequency deviation [pu]
+_CREST_PU = {"gt": 0, "le": 0.2}
+_RECORD_S = {"gt": 0, "le": MAX_RECORD_S}
+_SIGNAL_HZ = {"gt": 0, "le": 1000}
+_HEAD_M = {"ge": 1, "le": 2000}
+_POWER_MW = {"gt": 0, "le": 1500}
+_FIGURE = {"ge": -1e6, "le": 1e6}  # a metric's value, in its unit (pu, s, Hz, %, deg)
+
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    # strict: a boolean is not a number, a text is not a number, a number is not a text
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
+
+
+# --------------------------------------------------------------------------- texts
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f\ud800-\udfff\u2028\u2029]")
+_CONTROL_OR_BREAK = re.compile(r"[\x00-\x1f\x7f-\x9f\ud800-\udfff\u2028\u2029]")
+
+
+def _printable(value: str, multiline: bool = False) -> str:
+    bad = (_CONTROL if multiline else _CONTROL_OR_BREAK).search(value)
+    if bad:
+        what = "a line break" if bad[0] in "\n\r\u2028\u2029" else "a control character"
+        raise ValueError(
+            f"got a text with {what} (U+{ord(bad[0]):04X}) at character {bad.start() + 1}; "
+            f"expected printable text{'' if multiline else ' on one line'}"
+        )
+    return value
+
+
+def _one_line(value: str) -> str:
+    return _printable(value)
+
+
+def _filled(value: str) -> str:
+    _printable(value)
+    if not value.strip():
+        raise ValueError(f"got an empty text ({value!r}); expected a name")
+    return value
+
+
+def _relative_path(value: str) -> str:
+    _filled(value)
+    posix, windows = PurePosixPath(value), PureWindowsPath(value)
+    if posix.is_absolute() or windows.is_absolute() or windows.drive or value.startswith("~"):
+        raise ValueError(
+            f"got the absolute path {value!r}; expected a file relative to the plan's folder"
+        )
+    if ".." in posix.parts or ".." in windows.parts:
+        raise ValueError(
+            f"got {value!r}, which leaves the plan's folder; expected a file in the plan's "
+            "folder or below it"
+        )
+    return value
+
+
+Name = Annotated[str, StringConstraints(max_length=200), AfterValidator(_filled)]
+"""A required name or title: printable, one line, not empty."""
+Label = Annotated[str, StringConstraints(max_length=200), AfterValidator(_one_line)]
+"""An optional label: printable, one line, may be empty."""
+Prose = Annotated[str, StringConstraints(max_length=2000),
+                  AfterValidator(lambda v: _printable(v, multiline=True))]
+"""Free text: printable, may hold line breaks."""
+RelativePath = Annotated[str, StringConstraints(max_length=1000), AfterValidator(_relative_path)]
+"""A file relative to the plan's folder, never outside it."""
 
 
 # --------------------------------------------------------------------------- campaign
@@ -59,14 +170,16 @@ class _Model(BaseModel):
 class CampaignInfo(_Model):
     """Who, where and when."""
 
-    title: str = Field(description="Title of the campaign and of its report.")
-    plant: str = Field(description="Power plant name.")
-    unit: str = Field(description="Unit (generating group) name or number.")
-    engineer: str = Field(description="Engineer in charge.")
-    start_date: _dt.date = Field(description="First test day (YYYY-MM-DD).")
-    days: int = Field(1, ge=1, description="Number of test days.")
+    title: Name = Field(description="Title of the campaign and of its report.")
+    plant: Name = Field(description="Power plant name.")
+    unit: Name = Field(description="Unit (generating group) name or number.")
+    engineer: Name = Field(description="Engineer in charge.")
+    start_date: _dt.date = Field(
+        ge=DATES[0], le=DATES[1], description="First test day (YYYY-MM-DD)."
+    )
+    days: int = Field(1, ge=1, le=366, description="Number of test days.")
     hours_per_day: float = Field(8.0, gt=0, le=24, description="Working hours per test day [h].")
-    revision: str = Field("A", description="Report revision.")
+    revision: Name = Field("A", description="Report revision.")
 
 
 # --------------------------------------------------------------------------- unit
@@ -75,9 +188,12 @@ class CampaignInfo(_Model):
 class Conduit(_Model):
     """One segment of pressurized conduit (Equation 1)."""
 
-    name: str = Field("", description="Segment name (intake, tunnel, penstock...).")
-    length_m: PositiveFloat = Field(description="Length of the segment [m].")
-    area_m2: PositiveFloat = Field(description="Cross-section area of the segment [m2].")
+    name: Label = Field("", description="Segment name (intake, tunnel, penstock...).")
+    length_m: float = Field(gt=0, le=100_000, description="Length of the segment [m].")
+    area_m2: float = Field(gt=0, le=10_000, description="Cross-section area of the segment [m2].")
+
+
+_Coefficient = Annotated[float, Field(ge=-1000, le=1000)]
 
 
 class PolynomialCharacteristics(_Model):
@@ -86,17 +202,37 @@ class PolynomialCharacteristics(_Model):
     Coefficients are per unit, highest power first (``numpy.polyval`` order).
     """
 
-    flow_vs_stroke: list[float] = Field(
-        min_length=2, description="Q(G): flow [pu] against stroke [pu] (Equation 8)."
+    flow_vs_stroke: list[_Coefficient] = Field(
+        min_length=2, max_length=16,
+        description="Q(G): flow [pu] against stroke [pu] (Equation 8).",
     )
-    power_vs_flow: list[float] = Field(
-        min_length=2, description="P(Q): power [pu] against flow [pu] (Equation 9)."
+    power_vs_flow: list[_Coefficient] = Field(
+        min_length=2, max_length=16,
+        description="P(Q): power [pu] against flow [pu] (Equation 9).",
     )
-    power_vs_stroke: list[float] | None = Field(
+    power_vs_stroke: list[_Coefficient] | None = Field(
         None,
         min_length=2,
+        max_length=16,
         description="P(G): power [pu] against stroke [pu] (Equation 10); only for comparisons.",
     )
+
+    @model_validator(mode="after")
+    def _check(self) -> PolynomialCharacteristics:
+        # by definition the rated flow and power are those of the full gate at rated head
+        full = float(np.polyval(self.flow_vs_stroke, 1.0))
+        if not 0.25 <= full <= 4.0:
+            raise ValueError(
+                f"flow_vs_stroke: gives {full:.4g} pu at full stroke (G = 1); expected about 1 pu "
+                "(the rated flow is the full gate's), from 0.25 to 4"
+            )
+        rated = float(np.polyval(self.power_vs_flow, 1.0))
+        if not 0.25 <= rated <= 4.0:
+            raise ValueError(
+                f"power_vs_flow: gives {rated:.4g} pu at rated flow (Q = 1); expected about 1 pu "
+                "(the rated power is the rated flow's at rated head), from 0.25 to 4"
+            )
+        return self
 
 
 class TableCharacteristics(_Model):
@@ -107,10 +243,18 @@ class TableCharacteristics(_Model):
     model interpolates with a monotone cubic (PCHIP).
     """
 
-    stroke_mm: list[float] | None = Field(None, description="Servomotor stroke [mm].")
-    stroke_pct: list[float] | None = Field(None, description="Servomotor stroke [%].")
-    flow_m3s: list[float] = Field(description="Water flow at rated head [m3/s].")
-    power_mw: list[float] = Field(description="Turbine power at rated head [MW].")
+    stroke_mm: list[Annotated[float, Field(ge=-10_000, le=10_000)]] | None = Field(
+        None, max_length=1000, description="Servomotor stroke [mm]."
+    )
+    stroke_pct: list[float] | None = Field(
+        None, max_length=1000, description="Servomotor stroke [%], from 0 to 100."
+    )
+    flow_m3s: list[Annotated[float, Field(ge=0, le=10_000)]] = Field(
+        max_length=1000, description="Water flow at rated head [m3/s]."
+    )
+    power_mw: list[Annotated[float, Field(ge=-1500, le=1500)]] = Field(
+        max_length=1000, description="Turbine power at rated head [MW]."
+    )
 
     @model_validator(mode="after")
     def _check(self) -> TableCharacteristics:
@@ -152,6 +296,11 @@ class TableCharacteristics(_Model):
                     f"{name}: row {i + 2} ({values[i + 1]:g}) is not above row {i + 1} "
                     f"({values[i]:g}); expected values that increase strictly from row to row"
                 )
+        if self.power_mw[-1] <= 0:
+            raise ValueError(
+                f"power_mw: the last row gives {self.power_mw[-1]:g} MW; expected a positive "
+                "power at the largest stroke"
+            )
         return self
 
 
@@ -172,56 +321,76 @@ class Characteristics(_Model):
 class Unit(_Model):
     """Preparation data of the turbine model (methodology, section 3)."""
 
-    rated_mva: PositiveFloat = Field(description="Generator rated apparent power [MVA].")
-    rated_turbine_power_mw: PositiveFloat = Field(
-        description="Rated turbine power [MW]: the power base of every per-unit power."
+    rated_mva: float = Field(
+        ge=0.01, le=2000, description="Generator rated apparent power [MVA]."
     )
-    rated_net_head_m: PositiveFloat = Field(description="Rated net head Hr [m]: the head base.")
-    rated_flow_m3s: PositiveFloat = Field(
-        description="Rated flow Qr [m3/s], at full gate and rated head: the flow base."
+    rated_turbine_power_mw: float = Field(
+        ge=0.01, le=1500,
+        description="Rated turbine power [MW]: the power base of every per-unit power.",
+    )
+    rated_net_head_m: float = Field(description="Rated net head Hr [m]: the head base.", **_HEAD_M)
+    rated_flow_m3s: float = Field(
+        ge=0.001, le=5000,
+        description="Rated flow Qr [m3/s], at full gate and rated head: the flow base.",
     )
     rated_efficiency_pu: float = Field(
-        gt=0, le=1, description="Turbine efficiency at full gate and rated head [pu]."
+        ge=0.3, le=1, description="Turbine efficiency at full gate and rated head [pu]."
     )
-    rated_frequency_hz: PositiveFloat = Field(60.0, description="Rated frequency [Hz].")
-    gross_head_m: PositiveFloat = Field(description="Gross head of the plant [m].")
-    head_loss_at_rated_flow_m: NonNegativeFloat = Field(
-        description="Head loss at rated flow [m] (Equations 2-3)."
+    rated_frequency_hz: float = Field(60.0, ge=10, le=100, description="Rated frequency [Hz].")
+    gross_head_m: float = Field(description="Gross head of the plant [m].", **_HEAD_M)
+    head_loss_at_rated_flow_m: float = Field(
+        ge=0, le=2000, description="Head loss at rated flow [m] (Equations 2-3)."
     )
-    water_starting_time_s: PositiveFloat | None = Field(
-        None, description="Water starting time Tw [s]; computed from `conduits` if absent."
+    water_starting_time_s: float | None = Field(
+        None, ge=0.01, le=20,
+        description="Water starting time Tw [s]; computed from `conduits` if absent.",
     )
     conduits: list[Conduit] | None = Field(
-        None, description="Pressurized conduit segments, to compute Tw by Equation 1."
+        None, max_length=100,
+        description="Pressurized conduit segments, to compute Tw by Equation 1.",
     )
-    inertia_constant_s: PositiveFloat = Field(
-        description="Inertia constant H of the unit [s] on rated MVA."
+    inertia_constant_s: float = Field(
+        ge=0.1, le=30, description="Inertia constant H of the unit [s] on rated MVA."
     )
-    xq_pu: PositiveFloat = Field(description="Quadrature-axis reactance Xq [pu on rated MVA].")
-    ra_pu: NonNegativeFloat = Field(description="Armature resistance Ra [pu on rated MVA].")
+    xq_pu: float = Field(
+        ge=0.01, le=5, description="Quadrature-axis reactance Xq [pu on rated MVA]."
+    )
+    ra_pu: float = Field(ge=0, le=1, description="Armature resistance Ra [pu on rated MVA].")
     a12: float = Field(
-        0.0, description="Flow variation with speed deviation, Equation 5 [pu flow / pu speed]."
+        0.0, ge=-10, le=10,
+        description="Flow variation with speed deviation, Equation 5 [pu flow / pu speed].",
     )
     ab22: float = Field(
-        0.0, description="Power variation with speed deviation, Equation 7 [pu power / pu speed]."
+        0.0, ge=-10, le=10,
+        description="Power variation with speed deviation, Equation 7 [pu power / pu speed].",
     )
-    stroke_closed_mm: float = Field(description="Servomotor stroke at 0 % (gate closed) [mm].")
-    stroke_open_mm: float = Field(description="Servomotor stroke at 100 % (gate open) [mm].")
+    stroke_closed_mm: float = Field(
+        ge=-10_000, le=10_000, description="Servomotor stroke at 0 % (gate closed) [mm]."
+    )
+    stroke_open_mm: float = Field(
+        ge=-10_000, le=10_000, description="Servomotor stroke at 100 % (gate open) [mm]."
+    )
     characteristics: Characteristics = Field(
         description="Steady-state characteristics at rated head."
     )
 
     @model_validator(mode="after")
     def _check(self) -> Unit:
-        if self.stroke_open_mm == self.stroke_closed_mm:
+        if abs(self.stroke_open_mm - self.stroke_closed_mm) < 1.0:
             raise ValueError(
-                f"stroke_open_mm: {self.stroke_open_mm:g} mm equals stroke_closed_mm; expected "
-                "the strokes of the open and the closed gate to differ"
+                f"stroke_open_mm: {self.stroke_open_mm:g} mm is within 1 mm of stroke_closed_mm "
+                f"({self.stroke_closed_mm:g} mm); expected the strokes of the open and the closed "
+                "gate to differ by at least 1 mm"
             )
         if self.water_starting_time_s is None and not self.conduits:
             raise ValueError(
                 "water_starting_time_s: missing, and no conduits to compute it; expected "
                 "water_starting_time_s [s] or the conduits (Equation 1)"
+            )
+        if self.water_starting_time_s is None and not 0.01 <= self.tw_s <= 20:
+            raise ValueError(
+                f"conduits: give Tw = {self.tw_s:.4g} s by Equation 1 (Qr / (g Hr) sum L/A); "
+                "expected a water starting time from 0.01 to 20 s: check the lengths and areas"
             )
         table = self.characteristics.table
         if table is not None and table.stroke_mm is not None:
@@ -244,7 +413,43 @@ class Unit(_Model):
                 f"gross_head_m: {self.gross_head_m:g} m is not above head_loss_at_rated_flow_m "
                 f"({self.head_loss_at_rated_flow_m:g} m); expected a gross head above the loss"
             )
+        head_problem = self.check_gross_head(self.gross_head_m)
+        if head_problem:
+            raise ValueError(f"gross_head_m: {head_problem}")
+        hydraulic_mw = 1000.0 * G_M_S2 * self.rated_flow_m3s * self.rated_net_head_m * (
+            self.rated_efficiency_pu) / 1e6
+        ratio = self.rated_turbine_power_mw / hydraulic_mw
+        if not POWER_CHECK[0] <= ratio <= POWER_CHECK[1]:
+            raise ValueError(
+                f"rated_turbine_power_mw: {self.rated_turbine_power_mw:g} MW is {ratio:.3g} times "
+                f"rho g Qr Hr eta = {hydraulic_mw:.4g} MW (rated_flow_m3s "
+                f"{self.rated_flow_m3s:g}, rated_net_head_m {self.rated_net_head_m:g}, "
+                f"rated_efficiency_pu {self.rated_efficiency_pu:g}); expected "
+                f"{POWER_CHECK[0]:g} to {POWER_CHECK[1]:g} times: check the units"
+            )
+        if not 0.2 <= self.rated_turbine_power_mw / self.rated_mva <= 2.0:
+            raise ValueError(
+                f"rated_turbine_power_mw: {self.rated_turbine_power_mw:g} MW for a generator of "
+                f"{self.rated_mva:g} MVA; expected 0.2 to 2 times rated_mva"
+            )
+        if table is not None and table.flow_m3s[-1] > 4.0 * self.rated_flow_m3s:
+            raise ValueError(
+                f"characteristics.table.flow_m3s: {table.flow_m3s[-1]:g} m3/s in the last row is "
+                f"more than 4 times rated_flow_m3s ({self.rated_flow_m3s:g} m3/s); expected flows "
+                "of the same unit (the rated flow is the full gate's)"
+            )
         return self
+
+    def check_gross_head(self, gross_head_m: float) -> str | None:
+        """Why a gross head [m] is outside what the model takes, or None."""
+        lo, hi = (r * self.rated_net_head_m for r in HEAD_RATIO)
+        if lo <= gross_head_m <= hi:
+            return None
+        return (
+            f"{gross_head_m:g} m is {gross_head_m / self.rated_net_head_m:.3g} times "
+            f"rated_net_head_m ({self.rated_net_head_m:g} m); expected a gross head from "
+            f"{HEAD_RATIO[0]:g} to {HEAD_RATIO[1]:g} times the rated net head ({lo:.4g}-{hi:.4g} m)"
+        )
 
     @property
     def tw_s(self) -> float:
@@ -282,30 +487,35 @@ class Governor(_Model):
     its limits (the integral stops at a limit: anti-windup).
     """
 
-    kp: NonNegativeFloat = Field(description="Proportional gain [pu stroke / pu frequency].")
-    ki_per_s: NonNegativeFloat = Field(description="Integral gain [pu stroke / pu freq / s].")
-    kd_s: NonNegativeFloat = Field(0.0, description="Derivative gain [pu stroke s / pu freq].")
-    derivative_filter_s: PositiveFloat = Field(
-        0.1, description="Time constant Td of the derivative's filter [s]."
+    kp: float = Field(description="Proportional gain [pu stroke / pu frequency].", **_GAIN)
+    ki_per_s: float = Field(description="Integral gain [pu stroke / pu freq / s].", **_GAIN)
+    kd_s: float = Field(0.0, description="Derivative gain [pu stroke s / pu freq].", **_GAIN)
+    derivative_filter_s: float = Field(
+        0.1, description="Time constant Td of the derivative's filter [s].", **_FILTER_S
     )
-    permanent_droop_pu: NonNegativeFloat = Field(
-        description="Permanent droop R [pu frequency / pu feedback] (0.05 = 5 %)."
+    permanent_droop_pu: float = Field(
+        description="Permanent droop R [pu frequency / pu feedback] (0.05 = 5 %).", **_DROOP
     )
     feedback: Feedback = Field(
         "gate",
         description="Droop feedback: 'gate' (servomotor stroke), 'pid_output' or 'power'.",
     )
-    power_transducer_s: NonNegativeFloat = Field(
-        0.0, description="Time constant of the power transducer of the power feedback [s]."
+    power_transducer_s: float = Field(
+        0.0, description="Time constant of the power transducer of the power feedback [s].",
+        **_LAG_S,
     )
-    frequency_transducer_s: NonNegativeFloat = Field(
-        0.0, description="Time constant of the frequency transducer's filter [s]."
+    frequency_transducer_s: float = Field(
+        0.0, description="Time constant of the frequency transducer's filter [s].", **_LAG_S
     )
-    dead_band_pu: NonNegativeFloat = Field(
-        0.0, description="Frequency dead band, half width [pu frequency]."
+    dead_band_pu: float = Field(
+        0.0, description="Frequency dead band, half width [pu frequency].", **_DEAD_BAND
     )
-    output_min_pu: float = Field(0.0, description="Lower limit of the PID output [pu stroke].")
-    output_max_pu: float = Field(1.0, description="Upper limit of the PID output [pu stroke].")
+    output_min_pu: float = Field(
+        0.0, ge=-1, le=2, description="Lower limit of the PID output [pu stroke]."
+    )
+    output_max_pu: float = Field(
+        1.0, ge=-1, le=2, description="Upper limit of the PID output [pu stroke]."
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Governor:
@@ -320,12 +530,12 @@ class Governor(_Model):
 class GovernorOverride(_Model):
     """Per-test changes of governor settings (tests repeated with other gains)."""
 
-    kp: NonNegativeFloat | None = None
-    ki_per_s: NonNegativeFloat | None = None
-    kd_s: NonNegativeFloat | None = None
-    derivative_filter_s: PositiveFloat | None = None
-    permanent_droop_pu: NonNegativeFloat | None = None
-    dead_band_pu: NonNegativeFloat | None = None
+    kp: float | None = Field(None, **_GAIN)
+    ki_per_s: float | None = Field(None, **_GAIN)
+    kd_s: float | None = Field(None, **_GAIN)
+    derivative_filter_s: float | None = Field(None, **_FILTER_S)
+    permanent_droop_pu: float | None = Field(None, **_DROOP)
+    dead_band_pu: float | None = Field(None, **_DEAD_BAND)
 
 
 # --------------------------------------------------------------------------- servo
@@ -334,8 +544,12 @@ class GovernorOverride(_Model):
 class ValveCharacteristic(_Model):
     """Distributing valve curve (Figure 7): servomotor speed against valve opening."""
 
-    opening_pu: list[float] = Field(description="Distributing valve opening [pu], increasing.")
-    speed_pu_per_s: list[float] = Field(description="Servomotor speed [pu stroke/s].")
+    opening_pu: list[Annotated[float, Field(ge=-10, le=10)]] = Field(
+        max_length=1000, description="Distributing valve opening [pu], increasing."
+    )
+    speed_pu_per_s: list[Annotated[float, Field(ge=-10, le=10)]] = Field(
+        max_length=1000, description="Servomotor speed [pu stroke/s]."
+    )
 
     @model_validator(mode="after")
     def _check(self) -> ValveCharacteristic:
@@ -360,21 +574,23 @@ class ValveCharacteristic(_Model):
 class Servo(_Model):
     """Gate servomotor chain (Figure 6): distributing valve, rate and position limits."""
 
-    valve_gain_per_s: PositiveFloat = Field(
-        description="Gain of the position loop [pu stroke/s per pu stroke error]."
+    valve_gain_per_s: float = Field(
+        ge=0.01, le=100, description="Gain of the position loop [pu stroke/s per pu stroke error]."
     )
-    valve_time_constant_s: NonNegativeFloat = Field(
-        0.0, description="Distributing valve time constant [s]."
+    valve_time_constant_s: float = Field(
+        0.0, ge=0, le=10, description="Distributing valve time constant [s]."
     )
     valve_characteristic: ValveCharacteristic | None = Field(
         None, description="Valve curve (Figure 7); linear (speed = opening) if absent."
     )
-    opening_rate_pu_per_s: PositiveFloat = Field(description="Maximum opening speed [pu/s].")
-    closing_rate_pu_per_s: PositiveFloat = Field(
-        description="Maximum closing speed [pu/s], a positive number."
+    opening_rate_pu_per_s: float = Field(
+        ge=0.001, le=10, description="Maximum opening speed [pu/s]."
     )
-    position_min_pu: float = Field(0.0, description="Lowest stroke [pu].")
-    position_max_pu: float = Field(1.0, description="Highest stroke [pu].")
+    closing_rate_pu_per_s: float = Field(
+        ge=0.001, le=10, description="Maximum closing speed [pu/s], a positive number."
+    )
+    position_min_pu: float = Field(0.0, ge=-0.5, le=1.5, description="Lowest stroke [pu].")
+    position_max_pu: float = Field(1.0, ge=-0.5, le=1.5, description="Highest stroke [pu].")
 
     @model_validator(mode="after")
     def _check(self) -> Servo:
@@ -392,14 +608,19 @@ class Servo(_Model):
 class Island(_Model):
     """Closed-loop island emulation of the bench."""
 
-    load_damping_pu: NonNegativeFloat = Field(
-        0.0, description="Load damping D [pu power / pu frequency]."
+    load_damping_pu: float = Field(
+        0.0, ge=0, le=100, description="Load damping D [pu power / pu frequency]."
     )
     dpm_dw_pu: float = Field(
-        0.0, description="Sim_pmec = TU_pelec + dpm_dw x frequency deviation [pu/pu]."
+        0.0, ge=-100, le=100,
+        description="Sim_pmec = TU_pelec + dpm_dw x frequency deviation [pu/pu].",
     )
-    freq_dev_min_pu: float = Field(-0.05, description="Lower frequency-deviation limit [pu].")
-    freq_dev_max_pu: float = Field(0.05, description="Upper frequency-deviation limit [pu].")
+    freq_dev_min_pu: float = Field(
+        -0.05, ge=-0.5, le=0.5, description="Lower frequency-deviation limit [pu]."
+    )
+    freq_dev_max_pu: float = Field(
+        0.05, ge=-0.5, le=0.5, description="Upper frequency-deviation limit [pu]."
+    )
     emulation: Literal["bench", "island"] = Field(
         "bench",
         description="'bench': the unit stays on the grid and the bench integrates the island; "
@@ -419,25 +640,29 @@ class Island(_Model):
 class Grid(_Model):
     """The stiff grid the unit is connected to during the tests (electric power swings)."""
 
-    reactance_pu: NonNegativeFloat = Field(
-        0.25, description="Transformer and grid reactance seen by the unit [pu on rated MVA]."
+    reactance_pu: float = Field(
+        0.25, ge=0, le=10,
+        description="Transformer and grid reactance seen by the unit [pu on rated MVA].",
     )
-    damping_pu: NonNegativeFloat = Field(
-        10.0, description="Damping of the electromechanical mode [pu power / pu speed]."
+    damping_pu: float = Field(
+        10.0, ge=0, le=1000,
+        description="Damping of the electromechanical mode [pu power / pu speed].",
     )
 
 
 class LeadLag(_Model):
-    lead_s: NonNegativeFloat = Field(description="Lead time constant [s].")
-    lag_s: PositiveFloat = Field(description="Lag time constant [s].")
+    lead_s: float = Field(ge=0, le=100, description="Lead time constant [s].")
+    lag_s: float = Field(ge=0.001, le=100, description="Lag time constant [s].")
 
 
 class PssBand(_Model):
     """One band of a (multi-band) PSS: washout, gain, up to two lead-lags."""
 
-    name: str = Field("low", description="Band name (low, intermediate, high).")
-    washout_s: PositiveFloat = Field(description="Washout time constant Tw [s].")
-    gain_pu: float = Field(description="Band gain Ks [pu voltage / pu speed].")
+    name: Label = Field("low", description="Band name (low, intermediate, high).")
+    washout_s: float = Field(ge=0.01, le=100, description="Washout time constant Tw [s].")
+    gain_pu: float = Field(
+        ge=-1000, le=1000, description="Band gain Ks [pu voltage / pu speed]."
+    )
     lead_lags: list[LeadLag] = Field(
         default_factory=list, max_length=2, description="Lead-lag stages."
     )
@@ -447,15 +672,18 @@ class Pss(_Model):
     """PSS emulation in the closed loop (Figure 21, Table 2)."""
 
     bands: list[PssBand] = Field(min_length=1, max_length=3, description="PSS bands, summed.")
-    output_limit_pu: PositiveFloat = Field(0.1, description="PSS output limit [pu voltage].")
-    exciter_gain_pu: PositiveFloat = Field(
-        description="Static exciter proportional gain KA [pu/pu]."
+    output_limit_pu: float = Field(
+        0.1, gt=0, le=1, description="PSS output limit [pu voltage]."
     )
-    voltage_transducer_s: PositiveFloat = Field(
-        0.02, description="Voltage transducer time constant TR [s]."
+    exciter_gain_pu: float = Field(
+        gt=0, le=2000, description="Static exciter proportional gain KA [pu/pu]."
+    )
+    voltage_transducer_s: float = Field(
+        0.02, ge=0.001, le=10, description="Voltage transducer time constant TR [s]."
     )
     load_voltage_coefficient_np: float = Field(
-        description="Np: load power variation with voltage [pu power / pu voltage]."
+        ge=-10, le=10,
+        description="Np: load power variation with voltage [pu power / pu voltage].",
     )
 
 
@@ -465,11 +693,12 @@ class Pss(_Model):
 class Bench(_Model):
     """The test bench's power estimates (section 6.4)."""
 
-    pelec_filter_s: NonNegativeFloat = Field(
-        0.02, description="First-order filter of TU_pelec [s]."
+    pelec_filter_s: float = Field(
+        0.02, ge=0, le=10, description="First-order filter of TU_pelec [s]."
     )
-    pmec_estimator_s: PositiveFloat = Field(
-        0.15, description="Filter of the accelerating-power estimate of TU_pmec [s]."
+    pmec_estimator_s: float = Field(
+        0.15, ge=0.001, le=10,
+        description="Filter of the accelerating-power estimate of TU_pmec [s].",
     )
 
 
@@ -479,7 +708,9 @@ class Simulation(_Model):
     step_s: float = Field(
         0.001, ge=1e-5, le=0.01, description="Fixed integration step [s], 10 us to 10 ms."
     )
-    sample_rate_hz: PositiveFloat = Field(100.0, description="Sample rate of the traces [Hz].")
+    sample_rate_hz: float = Field(
+        100.0, ge=1, le=10_000, description="Sample rate of the traces [Hz]."
+    )
     turbine_model: Literal["characteristic", "ieee", "linear"] = Field(
         "characteristic",
         description="'characteristic': the methodology's model (Equations 4-10); 'ieee': "
@@ -501,8 +732,8 @@ class Simulation(_Model):
 class ElasticWaterColumn(_Model):
     """Elastic penstock: the wave travels from the reservoir (or surge tank) to the turbine."""
 
-    wave_travel_time_s: PositiveFloat = Field(
-        description="Wave travel time Te = L / a along the penstock [s]."
+    wave_travel_time_s: float = Field(
+        ge=0.001, le=10, description="Wave travel time Te = L / a along the penstock [s]."
     )
     segments: int = Field(10, ge=2, le=64, description="Number of lumped segments.")
 
@@ -516,40 +747,45 @@ class SurgeTank(_Model):
     gross-to-net loss), so the steady state is that of the plan without a tank.
     """
 
-    tunnel_length_m: PositiveFloat = Field(description="Headrace tunnel length [m].")
-    tunnel_area_m2: PositiveFloat = Field(description="Headrace tunnel section [m2].")
-    tank_area_m2: PositiveFloat = Field(description="Surge chamber section [m2].")
-    tunnel_head_loss_m: NonNegativeFloat = Field(
-        0.0, description="Part of the head loss at rated flow that occurs in the tunnel [m]."
+    tunnel_length_m: float = Field(gt=0, le=1e6, description="Headrace tunnel length [m].")
+    tunnel_area_m2: float = Field(gt=0, le=1e4, description="Headrace tunnel section [m2].")
+    tank_area_m2: float = Field(gt=0, le=1e7, description="Surge chamber section [m2].")
+    tunnel_head_loss_m: float = Field(
+        0.0, ge=0, le=2000,
+        description="Part of the head loss at rated flow that occurs in the tunnel [m].",
     )
 
 
 class TailwaterRise(_Model):
     """Tailwater level rising with the turbine flow (lowers the net head)."""
 
-    rise_m_per_m3s: NonNegativeFloat = Field(
-        description="Tailwater rise per flow change [m per m3/s]."
+    rise_m_per_m3s: float = Field(
+        ge=0, le=1, description="Tailwater rise per flow change [m per m3/s]."
     )
-    lag_s: NonNegativeFloat = Field(0.0, description="Time constant of the level's change [s].")
+    lag_s: float = Field(
+        0.0, ge=0, le=3600, description="Time constant of the level's change [s]."
+    )
 
 
 class Extensions(_Model):
     """Model extensions, all off by default. Off, each is exactly the baseline model."""
 
-    servo_dead_time_s: NonNegativeFloat = Field(
-        0.0, description="Dead time between the PID output and the servomotor [s]."
+    servo_dead_time_s: float = Field(
+        0.0, ge=0, le=10, description="Dead time between the PID output and the servomotor [s]."
     )
-    backlash_pu: NonNegativeFloat = Field(
-        0.0, description="Linkage backlash between servomotor and wicket gates [pu stroke]."
+    backlash_pu: float = Field(
+        0.0, ge=0, le=0.5,
+        description="Linkage backlash between servomotor and wicket gates [pu stroke].",
     )
     elastic_water_column: ElasticWaterColumn | None = None
     surge_tank: SurgeTank | None = None
     tailwater_rise: TailwaterRise | None = None
-    power_transducer_lag_s: NonNegativeFloat = Field(
-        0.0, description="Extra first-order lag of the recorded and fed-back power [s]."
+    power_transducer_lag_s: float = Field(
+        0.0, description="Extra first-order lag of the recorded and fed-back power [s].", **_LAG_S
     )
-    frequency_transducer_lag_s: NonNegativeFloat = Field(
-        0.0, description="Extra first-order lag of the frequency signal into the governor [s]."
+    frequency_transducer_lag_s: float = Field(
+        0.0, description="Extra first-order lag of the frequency signal into the governor [s].",
+        **_LAG_S,
     )
 
 
@@ -559,12 +795,12 @@ class Extensions(_Model):
 class OperatingPoint(_Model):
     """Initial condition of a test: the power and/or the stroke, and the gross head."""
 
-    power_mw: PositiveFloat | None = Field(None, description="Initial power P0 [MW].")
+    power_mw: float | None = Field(None, description="Initial power P0 [MW].", **_POWER_MW)
     stroke_pct: float | None = Field(
         None, ge=0, le=100, description="Initial servomotor stroke [%] (as stated in the plan)."
     )
-    gross_head_m: PositiveFloat | None = Field(
-        None, description="Gross head during the test [m]; the unit's if absent."
+    gross_head_m: float | None = Field(
+        None, description="Gross head during the test [m]; the unit's if absent.", **_HEAD_M
     )
 
     @model_validator(mode="after")
@@ -577,21 +813,34 @@ class OperatingPoint(_Model):
 
 class FrequencyStep(_Model):
     kind: Literal["frequency_step"]
-    amplitude_pu: float = Field(description="Step of injected frequency deviation [pu].")
+    amplitude_pu: float = Field(description="Step of injected frequency deviation [pu].", **_FREQ_PU)
 
 
 class FrequencyRamp(_Model):
     kind: Literal["frequency_ramp"]
-    rate_pu_per_s: float = Field(description="Slope of the injected frequency deviation [pu/s].")
-    ramp_duration_s: PositiveFloat = Field(description="Duration of the ramp, then held [s].")
+    rate_pu_per_s: float = Field(
+        ge=-0.1, le=0.1, description="Slope of the injected frequency deviation [pu/s]."
+    )
+    ramp_duration_s: float = Field(description="Duration of the ramp, then held [s].", **_RECORD_S)
+
+    @model_validator(mode="after")
+    def _check(self) -> FrequencyRamp:
+        held = self.rate_pu_per_s * self.ramp_duration_s
+        if abs(held) > _FREQ_PU["le"]:
+            raise ValueError(
+                f"ramp_duration_s: {self.ramp_duration_s:g} s at {self.rate_pu_per_s:g} pu/s "
+                f"ends at a frequency deviation of {held:g} pu; expected at most "
+                f"{_FREQ_PU['le']:g} pu either way"
+            )
+        return self
 
 
 class FrequencySweep(_Model):
     kind: Literal["frequency_sweep"]
-    start_hz: PositiveFloat = Field(0.01, description="Start frequency [Hz].")
-    end_hz: PositiveFloat = Field(5.0, description="End frequency [Hz].")
-    crest_pu: PositiveFloat = Field(description="Crest amplitude [pu frequency].")
-    sweep_duration_s: PositiveFloat = Field(description="Duration of the sweep [s].")
+    start_hz: float = Field(0.01, description="Start frequency [Hz].", **_SIGNAL_HZ)
+    end_hz: float = Field(5.0, description="End frequency [Hz].", **_SIGNAL_HZ)
+    crest_pu: float = Field(description="Crest amplitude [pu frequency].", **_CREST_PU)
+    sweep_duration_s: float = Field(description="Duration of the sweep [s].", **_RECORD_S)
     law: Literal["logarithmic", "linear"] = Field("logarithmic", description="Sweep law.")
 
     @model_validator(mode="after")
@@ -606,22 +855,38 @@ class FrequencySweep(_Model):
 
 class Sinus(_Model):
     kind: Literal["sinus"]
-    frequency_hz: PositiveFloat = Field(description="Frequency of the sinus [Hz].")
-    crest_pu: PositiveFloat = Field(description="Crest amplitude [pu frequency].")
-    sinus_duration_s: PositiveFloat | None = Field(
-        None, description="How long the sinus lasts [s]; to the end of the record if absent."
+    frequency_hz: float = Field(description="Frequency of the sinus [Hz].", **_SIGNAL_HZ)
+    crest_pu: float = Field(description="Crest amplitude [pu frequency].", **_CREST_PU)
+    sinus_duration_s: float | None = Field(
+        None, description="How long the sinus lasts [s]; to the end of the record if absent.",
+        **_RECORD_S,
     )
 
 
 class GateRamp(_Model):
     kind: Literal["gate_ramp"]
-    rate_pu_per_s: float = Field(description="Slope of the gate-control set point [pu/s].")
-    ramp_duration_s: PositiveFloat = Field(description="Duration of the ramp, then held [s].")
+    rate_pu_per_s: float = Field(
+        ge=-10, le=10, description="Slope of the gate-control set point [pu/s]."
+    )
+    ramp_duration_s: float = Field(description="Duration of the ramp, then held [s].", **_RECORD_S)
+
+    @model_validator(mode="after")
+    def _check(self) -> GateRamp:
+        moved = self.rate_pu_per_s * self.ramp_duration_s
+        if abs(moved) > 2.0:
+            raise ValueError(
+                f"ramp_duration_s: {self.ramp_duration_s:g} s at {self.rate_pu_per_s:g} pu/s "
+                f"moves the gate set point by {moved:g} pu; expected at most 2 pu (twice the "
+                "full stroke) either way"
+            )
+        return self
 
 
 class LoadStep(_Model):
     kind: Literal["load_step"]
-    amplitude_pu: float = Field(description="Load step [pu of rated turbine power].")
+    amplitude_pu: float = Field(
+        ge=-1, le=1, description="Load step [pu of rated turbine power]."
+    )
 
 
 class SignalFile(_Model):
@@ -631,9 +896,9 @@ class SignalFile(_Model):
     target: Literal["frequency", "load", "gate"] = Field(
         description="What the signal drives: injected frequency, island load or gate set point."
     )
-    path: str = Field(description="CSV file, relative to the plan's folder.")
-    time_column: str = Field("time_s", description="Time column [s], from the disturbance.")
-    value_column: str = Field(description="Value column [pu].")
+    path: RelativePath = Field(description="CSV file, relative to the plan's folder.")
+    time_column: Name = Field("time_s", description="Time column [s], from the disturbance.")
+    value_column: Name = Field(description="Value column [pu].")
 
 
 Disturbance = Annotated[
@@ -647,8 +912,20 @@ CLOSED_LOOP_KINDS = {"load_step"}
 class Panel(_Model):
     """Controller-panel values of the bench (section 6.1)."""
 
-    delta_p0_mw: float = Field(0.0, description="Delta P0: change of load reference [MW].")
-    delta_f0_pu: float = Field(0.0, description="Delta F0: frequency offset [pu].")
+    delta_p0_mw: float = Field(
+        0.0, ge=-1500, le=1500, description="Delta P0: change of load reference [MW]."
+    )
+    delta_f0_pu: float = Field(0.0, description="Delta F0: frequency offset [pu].", **_FREQ_PU)
+
+
+_FAMILY_TESTS = {
+    "any": "any test",
+    "step": "step, ramp, load-step and file tests",
+    "droop": "step, frequency-ramp, load-step and file tests",
+    "closed_loop": "closed-loop tests",
+    "sweep": "frequency-sweep tests",
+    "sinus": "sinus tests",
+}
 
 
 class Expectation(_Model):
@@ -658,13 +935,20 @@ class Expectation(_Model):
     ``tolerance``, or bounds ``min`` and/or ``max``.
     """
 
-    text: str | None = Field(None, description="The anticipated result in words.")
-    metric: str | None = Field(None, description="Name of the figure computed on the run.")
-    signal: str | None = Field(None, description="Signal the metric is computed on.")
-    expected: float | None = Field(None, description="Expected value, in the metric's unit.")
-    tolerance: NonNegativeFloat | None = Field(None, description="Accepted |actual - expected|.")
-    min: float | None = Field(None, description="Lowest accepted value.")
-    max: float | None = Field(None, description="Highest accepted value.")
+    text: Prose | None = Field(None, description="The anticipated result in words.")
+    metric: Label | None = Field(
+        None, description="Name of the figure computed on the run (`campaign.analysis."
+        "results.METRICS`)."
+    )
+    signal: Label | None = Field(None, description="Signal the metric is computed on.")
+    expected: float | None = Field(
+        None, description="Expected value, in the metric's unit.", **_FIGURE
+    )
+    tolerance: float | None = Field(
+        None, ge=0, le=1e6, description="Accepted |actual - expected|."
+    )
+    min: float | None = Field(None, description="Lowest accepted value.", **_FIGURE)
+    max: float | None = Field(None, description="Highest accepted value.", **_FIGURE)
 
     @model_validator(mode="after")
     def _check(self) -> Expectation:
@@ -673,10 +957,32 @@ class Expectation(_Model):
                 raise ValueError("got neither metric nor text; expected a metric to check or a text")
             if any(v is not None for v in (self.expected, self.tolerance, self.min, self.max)):
                 raise ValueError("metric: missing; expected, tolerance, min and max need a metric")
+            if self.signal is not None:
+                raise ValueError("metric: missing; a signal needs a metric computed on it")
             return self
-        if self.signal is not None and self.signal not in SIGNALS:
+        if self.metric not in METRIC_SCOPE:
+            near = difflib.get_close_matches(self.metric, METRICS, n=1, cutoff=0.6)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
             raise ValueError(
-                f"signal: unknown signal {self.signal!r}; expected one of {', '.join(SIGNALS)}"
+                f"metric: unknown metric {self.metric!r}{hint}; expected one of "
+                f"{', '.join(METRICS)}"
+            )
+        if self.signal is not None and self.signal not in SIGNALS:
+            near = difflib.get_close_matches(self.signal, SIGNALS, n=1, cutoff=0.6)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ValueError(
+                f"signal: unknown signal {self.signal!r}{hint}; expected one of {', '.join(SIGNALS)}"
+            )
+        _, signals, needs_signal = METRIC_SCOPE[self.metric]
+        if signals is not None and self.signal is not None and self.signal not in signals:
+            raise ValueError(
+                f"signal: {self.metric} is not computed on {self.signal}; expected one of "
+                f"{', '.join(signals)}"
+            )
+        if needs_signal and self.signal is None:
+            on = ", ".join(signals or SIGNALS)
+            raise ValueError(
+                f"signal: missing; expected the signal {self.metric} is computed on: one of {on}"
             )
         if self.expected is None and self.min is None and self.max is None:
             raise ValueError(
@@ -698,10 +1004,23 @@ ChannelUnit = Literal["pu", "MW", "Hz", "mHz", "mm", "%", "m", "m3/s", "kV", "V"
 class Channel(_Model):
     """One recorded channel: its name in the file, its unit and optional linear scaling."""
 
-    name: str = Field(description="Channel name in the recording.")
+    name: Name = Field(description="Channel name in the recording.")
     unit: ChannelUnit = Field("pu", description="Unit of the channel as recorded.")
-    scale: float = Field(1.0, description="Multiplier applied before the unit conversion.")
-    offset: float = Field(0.0, description="Added after scaling, before the unit conversion.")
+    scale: float = Field(
+        1.0, ge=-1e9, le=1e9, description="Multiplier applied before the unit conversion."
+    )
+    offset: float = Field(
+        0.0, ge=-1e9, le=1e9, description="Added after scaling, before the unit conversion."
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> Channel:
+        if abs(self.scale) < 1e-9:
+            raise ValueError(
+                f"scale: {self.scale:g} makes the channel a constant; expected a multiplier "
+                "other than 0 (at least 1e-9 either way)"
+            )
+        return self
 
 
 class Recording(_Model):
@@ -733,27 +1052,32 @@ class Recording(_Model):
 class Test(_Model):
     """One numbered test (section 6)."""
 
-    number: int = Field(ge=1, description="Test number (#N).")
-    title: str = Field(description="Short description.")
+    number: int = Field(ge=1, le=9999, description="Test number (#N).")
+    title: Name = Field(description="Short description.")
     mode: Literal["open_loop", "closed_loop"] = Field(description="Open loop or closed loop.")
     feedback: Feedback | None = Field(
         None, description="Droop feedback for this test; the governor's if absent."
     )
     operating_point: OperatingPoint
     disturbance: Disturbance
-    start_s: NonNegativeFloat = Field(10.0, description="Disturbance start in the record [s].")
-    duration_s: PositiveFloat = Field(description="Record length [s].")
+    start_s: float = Field(
+        10.0, ge=0, le=MAX_RECORD_S, description="Disturbance start in the record [s]."
+    )
+    duration_s: float = Field(description="Record length [s].", **_RECORD_S)
     pss: bool = Field(False, description="PSS emulation on (closed loop only).")
     panel: Panel = Field(default_factory=Panel)
     governor: GovernorOverride | None = Field(None, description="Settings changed for this test.")
-    anticipated: list[Expectation] = Field(default_factory=list)
+    anticipated: list[Expectation] = Field(default_factory=list, max_length=100)
     recording: Recording | None = None
-    day: int | None = Field(None, ge=1, description="Test day; planned in order if absent.")
-    setup_min: NonNegativeFloat = Field(15.0, description="Set-up time before the test [min].")
+    day: int | None = Field(None, ge=1, le=366, description="Test day; planned in order if absent.")
+    setup_min: float = Field(
+        15.0, ge=0, le=1440, description="Set-up time before the test [min]."
+    )
     filter_order: int = Field(5, ge=1, le=10, description="Order of the Butterworth low-pass "
                               "of the figures and slow comparisons (the methodology's 5).")
-    filter_cutoff_hz: PositiveFloat = Field(0.5, description="Cut-off of that filter [Hz] "
-                                            "(the methodology's 0.5 Hz).")
+    filter_cutoff_hz: float = Field(0.5, ge=0.001, le=5000, description="Cut-off of that filter "
+                                    "[Hz] (the methodology's 0.5 Hz), below the record's "
+                                    "Nyquist frequency.")
 
     @model_validator(mode="after")
     def _check(self) -> Test:
@@ -785,17 +1109,100 @@ class Test(_Model):
                 f"start_s: {self.start_s:g} s is not before duration_s ({self.duration_s:g} s); "
                 "expected the disturbance to start within the record"
             )
+        have = families(kind, self.mode)
+        for i, e in enumerate(self.anticipated):
+            if e.metric is None:
+                continue
+            family = METRIC_SCOPE[e.metric][0]
+            if family not in have:
+                fits = [m for m in METRICS if METRIC_SCOPE[m][0] in have]
+                raise ValueError(
+                    f"anticipated[{i}].metric: {e.metric} is computed on "
+                    f"{_FAMILY_TESTS[family]} only, and test #{self.number} is a {self.mode} "
+                    f"{kind} test; expected one of {', '.join(fits)}"
+                )
         return self
+
+    def record_problem(self, sample_rate_hz: float, step_s: float) -> tuple[str, str] | None:
+        """What the analysis of this test cannot do at a record's sample rate and step.
+
+        Returns ``(key, message)`` or None: the record holds the samples the analysis needs
+        around the disturbance, the filter's cut-off and the injected frequencies are below
+        the Nyquist frequency, and the simulation's size stays within bounds.
+        """
+        fs, nyquist = sample_rate_hz, sample_rate_hz / 2
+        rate = f"simulation.sample_rate_hz {fs:g} Hz"
+        steps = self.duration_s / step_s
+        if steps > MAX_STEPS:
+            return "duration_s", (
+                f"{self.duration_s:g} s at simulation.step_s {step_s:g} s is {steps:.4g} steps; "
+                f"expected at most {MAX_STEPS:,} steps (a shorter record or a larger step_s)"
+            )
+        n = math.floor(self.duration_s * fs + 1e-9) + 1  # as the simulator and the bench import
+        if n > MAX_SAMPLES:
+            return "duration_s", (
+                f"{self.duration_s:g} s at {rate} is {n:,} samples; expected at most "
+                f"{MAX_SAMPLES:,} samples (a shorter record or a lower sample rate)"
+            )
+        before = min(max(math.ceil(self.start_s * fs - 1e-9), 0), n)  # samples at t < start_s
+        after = n - before
+        if before < MIN_SAMPLES_BEFORE:
+            return "start_s", (
+                f"the disturbance at {self.start_s:g} s leaves {before} sample(s) before it at "
+                f"{rate}; expected at least {MIN_SAMPLES_BEFORE} samples before the disturbance "
+                f"(start_s >= {MIN_SAMPLES_BEFORE / fs:g} s): the analysis measures every change "
+                "from the level before it"
+            )
+        if after < MIN_SAMPLES_AFTER:
+            return "duration_s", (
+                f"a {self.duration_s:g} s record at {rate} holds {after} sample(s) from the "
+                f"disturbance at {self.start_s:g} s on; expected at least {MIN_SAMPLES_AFTER} "
+                f"(duration_s >= {(before + MIN_SAMPLES_AFTER - 1) / fs:.6g} s)"
+            )
+        if not self.filter_cutoff_hz < nyquist:
+            return "filter_cutoff_hz", (
+                f"{self.filter_cutoff_hz:g} Hz is not below the record's Nyquist frequency "
+                f"({rate} -> fs/2 = {nyquist:g} Hz); expected 0 < filter_cutoff_hz < fs/2"
+            )
+        d = self.disturbance
+        if d.kind == "frequency_sweep" and not d.end_hz < nyquist:
+            return "disturbance.end_hz", (
+                f"the sweep ends at {d.end_hz:g} Hz, not below the record's Nyquist frequency "
+                f"({rate} -> fs/2 = {nyquist:g} Hz); expected end_hz < fs/2"
+            )
+        if d.kind == "sinus":
+            if not d.frequency_hz < nyquist:
+                return "disturbance.frequency_hz", (
+                    f"{d.frequency_hz:g} Hz is not below the record's Nyquist frequency ({rate} "
+                    f"-> fs/2 = {nyquist:g} Hz); expected frequency_hz < fs/2"
+                )
+            need_s = MIN_SINUS_PERIODS / d.frequency_hz
+            lasts = self.duration_s - self.start_s
+            if d.sinus_duration_s is not None and d.sinus_duration_s < lasts:
+                lasts, key = d.sinus_duration_s, "disturbance.sinus_duration_s"
+            else:
+                key = "duration_s"
+            if lasts < need_s - 1e-9:
+                return key, (
+                    f"the sinus at {d.frequency_hz:g} Hz lasts {lasts:g} s in the record; "
+                    f"expected at least {MIN_SINUS_PERIODS} periods ({need_s:g} s): the analysis "
+                    "fits whole cycles after the first"
+                )
+        return None
 
 
 class SteadyState(_Model):
     """Steady-state monitoring (section 6.2): the operating points to visit."""
 
     strokes_pct: list[Annotated[float, Field(ge=0, le=100)]] = Field(
-        default_factory=list, description="Strokes to visit [%]."
+        default_factory=list, max_length=1000, description="Strokes to visit [%]."
     )
-    powers_mw: list[PositiveFloat] = Field(default_factory=list, description="Powers to visit [MW].")
-    gross_head_m: PositiveFloat | None = Field(None, description="Gross head; the unit's if absent.")
+    powers_mw: list[Annotated[float, Field(**_POWER_MW)]] = Field(
+        default_factory=list, max_length=1000, description="Powers to visit [MW]."
+    )
+    gross_head_m: float | None = Field(
+        None, description="Gross head; the unit's if absent.", **_HEAD_M
+    )
 
 
 # --------------------------------------------------------------------------- plan
@@ -817,10 +1224,12 @@ class Plan(_Model):
                                    description="Model extensions, all off by default.")
     steady_state: SteadyState = Field(default_factory=SteadyState,
                                       description="Steady-state monitoring points (section 6.2).")
-    tests: list[Test] = Field(min_length=1, description="The numbered tests (section 6).")
+    tests: list[Test] = Field(min_length=1, max_length=1000,
+                              description="The numbered tests (section 6).")
 
     @model_validator(mode="after")
     def _check(self) -> Plan:
+        u, sim = self.unit, self.simulation
         first: dict[int, int] = {}
         for i, t in enumerate(self.tests):
             if t.number in first:
@@ -840,16 +1249,79 @@ class Plan(_Model):
                     f"tests[{i}].day: test #{t.number} is on day {t.day} but campaign.days is "
                     f"{self.campaign.days}; expected a day from 1 to {self.campaign.days}"
                 )
+            problem = t.record_problem(sim.sample_rate_hz, sim.step_s)
+            if problem is not None:
+                key, text = problem
+                raise ValueError(f"tests[{i}].{key}: test #{t.number}: {text}")
+            op = t.operating_point
+            if op.gross_head_m is not None:
+                head_problem = u.check_gross_head(op.gross_head_m)
+                if head_problem:
+                    raise ValueError(
+                        f"tests[{i}].operating_point.gross_head_m: test #{t.number}: {head_problem}"
+                    )
+            if abs(t.panel.delta_p0_mw) > u.rated_turbine_power_mw:
+                raise ValueError(
+                    f"tests[{i}].panel.delta_p0_mw: test #{t.number} changes the load reference "
+                    f"by {t.panel.delta_p0_mw:g} MW, more than rated_turbine_power_mw "
+                    f"({u.rated_turbine_power_mw:g} MW); expected at most the rated power either way"
+                )
+            d = t.disturbance
+            if d.kind == "load_step" and op.power_mw is not None:
+                after_mw = op.power_mw + d.amplitude_pu * u.rated_turbine_power_mw
+                if after_mw <= 0:
+                    raise ValueError(
+                        f"tests[{i}].disturbance.amplitude_pu: test #{t.number}'s load step of "
+                        f"{d.amplitude_pu:g} pu ({d.amplitude_pu * u.rated_turbine_power_mw:g} MW) "
+                        f"from {op.power_mw:g} MW leaves the island a load of {after_mw:g} MW; "
+                        "expected a step that leaves a positive load"
+                    )
+        if self.steady_state.gross_head_m is not None:
+            head_problem = u.check_gross_head(self.steady_state.gross_head_m)
+            if head_problem:
+                raise ValueError(f"steady_state.gross_head_m: {head_problem}")
         ewc = self.extensions.elastic_water_column
         if ewc is not None:
             seg_s = ewc.wave_travel_time_s / ewc.segments
-            if seg_s < 5 * self.simulation.step_s:
+            if seg_s < 5 * sim.step_s:
                 raise ValueError(
                     f"extensions.elastic_water_column.segments: {ewc.segments} segments of "
                     f"{seg_s:.4g} s travel time each are too fine for simulation.step_s "
-                    f"{self.simulation.step_s:g} s; expected a segment's travel time of at least "
-                    f"5 steps ({5 * self.simulation.step_s:g} s): fewer segments or a smaller step_s"
+                    f"{sim.step_s:g} s; expected a segment's travel time of at least "
+                    f"5 steps ({5 * sim.step_s:g} s): fewer segments or a smaller step_s"
                 )
+        tank = self.extensions.surge_tank
+        if tank is not None:
+            if tank.tunnel_head_loss_m > u.head_loss_at_rated_flow_m:
+                raise ValueError(
+                    f"extensions.surge_tank.tunnel_head_loss_m: {tank.tunnel_head_loss_m:g} m is "
+                    f"more than the unit's head_loss_at_rated_flow_m "
+                    f"({u.head_loss_at_rated_flow_m:g} m); expected a part of it"
+                )
+            tw_tunnel = u.rated_flow_m3s * tank.tunnel_length_m / (
+                G_M_S2 * u.rated_net_head_m * tank.tunnel_area_m2)
+            if not 0.01 <= tw_tunnel <= 600:
+                raise ValueError(
+                    f"extensions.surge_tank.tunnel_length_m: the tunnel's {tank.tunnel_length_m:g} "
+                    f"m of {tank.tunnel_area_m2:g} m2 give a water starting time of "
+                    f"{tw_tunnel:.4g} s (Equation 1 at the unit's rated flow and head); expected "
+                    "0.01 to 600 s"
+                )
+            filling_s = tank_filling_time_s(tank.tank_area_m2, u.rated_net_head_m,
+                                            u.rated_flow_m3s)
+            if not 1 <= filling_s <= 100_000:
+                raise ValueError(
+                    f"extensions.surge_tank.tank_area_m2: {tank.tank_area_m2:g} m2 gives a "
+                    f"filling time A Hr / Qr of {filling_s:.4g} s at the unit's rated flow and "
+                    "head; expected 1 to 100000 s"
+                )
+        tail = self.extensions.tailwater_rise
+        if tail is not None and tail.rise_m_per_m3s * u.rated_flow_m3s > 0.5 * u.rated_net_head_m:
+            raise ValueError(
+                f"extensions.tailwater_rise.rise_m_per_m3s: {tail.rise_m_per_m3s:g} m per m3/s "
+                f"raises the tailwater by {tail.rise_m_per_m3s * u.rated_flow_m3s:.4g} m at rated "
+                f"flow; expected at most half the rated net head ({0.5 * u.rated_net_head_m:g} m)"
+            )
         return self
 
     def test(self, number: int) -> Test:

@@ -349,7 +349,8 @@ BAD_PLANS = [
         replace("        signal: TU_pelec\n", "        signal: TU_pelek\n"),
         "tests[0].anticipated[0].signal",
         (r"signal: TU_pelek", 0),
-        r"unknown signal 'TU_pelek'; expected one of freq_dev, pid_out, gate, TU_pelec",
+        r"unknown signal 'TU_pelek' \(did you mean 'TU_pelec'\?\); expected one of freq_dev, "
+        r"pid_out, gate, TU_pelec",
     ),
     BadPlan(
         "elastic_segments_too_fine",
@@ -406,6 +407,272 @@ BAD_PLANS = [
         None,
         None,
         r"no such plan file; expected the path of a plan's YAML file$",
+    ),
+    # ------------------------------------------------ values a later command needs
+    BadPlan(  # `campaign report` died in analysis/filters.py: ValueError
+        "filter_cutoff_above_nyquist",
+        in_test(1, "    duration_s: 300\n", "    duration_s: 300\n    filter_cutoff_hz: 80\n"),
+        "tests[0].filter_cutoff_hz",
+        (r"filter_cutoff_hz: 80", 0),
+        r"test #1: 80 Hz is not below the record's Nyquist frequency \(simulation\.sample_rate_hz "
+        r"100 Hz -> fs/2 = 50 Hz\); expected 0 < filter_cutoff_hz < fs/2$",
+    ),
+    BadPlan(
+        "sweep_above_nyquist",
+        replace("end_hz: 5.0", "end_hz: 60.0"),
+        "tests[1].disturbance.end_hz",
+        (r"end_hz: 60.0", 0),
+        r"test #2: the sweep ends at 60 Hz, not below the record's Nyquist frequency "
+        r"\(simulation\.sample_rate_hz 100 Hz -> fs/2 = 50 Hz\); expected end_hz < fs/2$",
+    ),
+    BadPlan(
+        "sinus_above_nyquist",
+        replace("{kind: sinus, frequency_hz: 0.05,", "{kind: sinus, frequency_hz: 50,"),
+        "tests[2].disturbance.frequency_hz",
+        (r"kind: sinus, frequency_hz: 50", 0),
+        r"test #3: 50 Hz is not below the record's Nyquist frequency .*expected frequency_hz < fs/2$",
+    ),
+    BadPlan(
+        "unknown_metric",
+        replace("metric: steady_state_change", "metric: steady_change"),
+        "tests[0].anticipated[0].metric",
+        (r"metric: steady_change", 0),
+        r"unknown metric 'steady_change' \(did you mean 'steady_state_change'\?\); expected one "
+        r"of steady_state_change, initial_value, .*, stable, droop_pu, stop_time_s$",
+    ),
+    BadPlan(
+        "metric_of_another_kind_of_test",
+        replace("metric: steady_state_change", "metric: sinus_gain"),
+        "tests[0].anticipated[0].metric",
+        (r"metric: sinus_gain", 0),
+        r"sinus_gain is computed on sinus tests only, and test #1 is a open_loop frequency_step "
+        r"test; expected one of steady_state_change, ",
+    ),
+    BadPlan(
+        "metric_on_a_signal_it_is_not_computed_on",
+        replace("metric: immediate_jump\n        signal: pid_out", "metric: immediate_jump\n"
+                "        signal: gate"),
+        "tests[0].anticipated[1].signal",
+        (r"signal: gate$", 0),
+        r"immediate_jump is not computed on gate; expected one of pid_out$",
+    ),
+    BadPlan(
+        "metric_without_its_signal",
+        replace("        metric: steady_state_change\n        signal: TU_pelec\n",
+                "        metric: steady_state_change\n"),
+        "tests[0].anticipated[0].signal",
+        (r"- text: Power will increase 10 %", 0),
+        r"missing; expected the signal steady_state_change is computed on: one of freq_dev, ",
+    ),
+    # ------------------------------------------------ physical bounds (each crashed the simulator)
+    BadPlan(  # simulator/core.py: ValueError: Maximum allowed dimension exceeded
+        "huge_duration",
+        replace("    duration_s: 300\n", "    duration_s: 1e300\n"),
+        "tests[0].duration_s",
+        (r"duration_s: 1e300", 0),
+        r"got 1e\+300; expected a value less than or equal to 10800$",
+    ),
+    BadPlan(  # simulator/core.py: OverflowError
+        "tiny_sample_rate",
+        replace("  sample_rate_hz: 100\n", "  sample_rate_hz: 1e-300\n"),
+        "simulation.sample_rate_hz",
+        (r"sample_rate_hz: 1e-300", 0),
+        r"got 1e-300; expected a value greater than or equal to 1$",
+    ),
+    BadPlan(  # model/steady_state.py: RuntimeError: Failed to converge
+        "huge_negative_position",
+        replace("  position_min_pu: 0.0\n", "  position_min_pu: -1e300\n"),
+        "servo.position_min_pu",
+        (r"position_min_pu: -1e300", 0),
+        r"got -1e\+300; expected a value greater than or equal to -0\.5$",
+    ),
+    BadPlan(
+        "nan_in_a_list",
+        replace("flow_vs_stroke: [0.0069,", "flow_vs_stroke: [.nan,"),
+        "unit.characteristics.polynomial.flow_vs_stroke[0]",
+        (r"flow_vs_stroke: \[\.nan", 0),
+        r"got nan; expected a finite number$",
+    ),
+    BadPlan(
+        "too_many_samples",
+        replace("simulation:\n  step_s: 0.001\n  sample_rate_hz: 100\n",
+                "simulation:\n  step_s: 0.0001\n  sample_rate_hz: 10000\n"),
+        "tests[0].duration_s",
+        (r"duration_s: 300", 0),
+        r"test #1: 300 s at simulation\.sample_rate_hz 10000 Hz is 3,000,001 samples; expected "
+        r"at most 2,000,000 samples",
+    ),
+    BadPlan(
+        "rated_flow_in_litres",
+        replace("  rated_flow_m3s: 170\n", "  rated_flow_m3s: 170000\n", 1),
+        "unit.rated_flow_m3s",
+        (r"rated_flow_m3s: 170000", 0),
+        r"got 170000; expected a value less than or equal to 5000$",
+    ),
+    BadPlan(
+        "rated_power_inconsistent",
+        replace("  rated_flow_m3s: 170\n", "  rated_flow_m3s: 1700\n", 1),
+        "unit.rated_turbine_power_mw",
+        (r"rated_turbine_power_mw: 95", 0),
+        r"95 MW is 0\.0999 times rho g Qr Hr eta = 950\.6 MW .*; expected 0\.5 to 2 times: check "
+        r"the units$",
+    ),
+    BadPlan(
+        "gross_head_far_from_rated",
+        in_test(4, "gross_head_m: 61}", "gross_head_m: 610}"),
+        "tests[3].operating_point.gross_head_m",
+        (r"gross_head_m: 610\}", 0),
+        r"test #4: 610 m is 10\.2 times rated_net_head_m \(60 m\); expected a gross head from "
+        r"0\.2 to 2 times the rated net head \(12-120 m\)$",
+    ),
+    BadPlan(
+        "load_step_leaves_no_load",
+        in_test(16, "amplitude_pu: -0.05}", "amplitude_pu: -0.9}"),
+        "tests[15].disturbance.amplitude_pu",
+        (r"amplitude_pu: -0\.9", 0),
+        r"test #16's load step of -0\.9 pu \(-85\.5 MW\) from 81 MW leaves the island a load of "
+        r"-4\.5 MW; expected a step that leaves a positive load$",
+    ),
+    BadPlan(
+        "surge_tank_loss_above_the_units",
+        replace("steady_state:\n", "extensions:\n  surge_tank: {tunnel_length_m: 2000, "
+                "tunnel_area_m2: 30, tank_area_m2: 200, tunnel_head_loss_m: 3}\n\nsteady_state:\n"),
+        "extensions.surge_tank.tunnel_head_loss_m",
+        (r"tunnel_head_loss_m: 3", 0),
+        r"3 m is more than the unit's head_loss_at_rated_flow_m \(2 m\); expected a part of it$",
+    ),
+    # ------------------------------------------------ the record around the disturbance
+    BadPlan(  # analysis/step.py: ValueError: cannot convert float NaN to integer
+        "single_sample_record",
+        in_test(1, "    start_s: 10\n    duration_s: 300\n", "    start_s: 0\n    duration_s: 0.005\n"),
+        "tests[0].start_s",
+        (r"start_s: 0$", 0),
+        r"test #1: the disturbance at 0 s leaves 0 sample\(s\) before it at "
+        r"simulation\.sample_rate_hz 100 Hz; expected at least 3 samples before the disturbance "
+        r"\(start_s >= 0\.03 s\)",
+    ),
+    BadPlan(
+        "record_ends_at_the_disturbance",
+        in_test(1, "    duration_s: 300\n", "    duration_s: 10.015\n"),
+        "tests[0].duration_s",
+        (r"duration_s: 10\.015", 0),
+        r"test #1: a 10\.015 s record at simulation\.sample_rate_hz 100 Hz holds 2 sample\(s\) from "
+        r"the disturbance at 10 s on; expected at least 3 \(duration_s >= 10\.02 s\)$",
+    ),
+    BadPlan(
+        "sinus_shorter_than_two_periods",
+        in_test(3, "    duration_s: 210\n", "    duration_s: 40\n"),
+        "tests[2].duration_s",
+        (r"duration_s: 40$", 0),
+        r"test #3: the sinus at 0\.05 Hz lasts 30 s in the record; expected at least 2 periods "
+        r"\(40 s\)",
+    ),
+    # ------------------------------------------------ strict types
+    BadPlan(
+        "boolean_for_a_number",
+        replace("  kp: 2.0\n", "  kp: true\n"),
+        "governor.kp",
+        (r"kp: true", 0),
+        r"got true, a boolean, not a number; expected a number \(Proportional gain",
+    ),
+    BadPlan(
+        "yes_for_a_number",  # YAML 1.1 reads yes as true
+        replace("    start_s: 10\n", "    start_s: yes\n"),
+        "tests[0].start_s",
+        (r"start_s: yes", 0),
+        r"got true, a boolean, not a number; expected a number",
+    ),
+    BadPlan(
+        "text_for_a_boolean",
+        replace("    pss: true\n", "    pss: 'yes'\n"),
+        "tests[4].pss",
+        (r"pss: 'yes'", 0),
+        r"got 'yes'; expected true or false",
+    ),
+    BadPlan(
+        "number_for_a_boolean",
+        replace("    pss: true\n", "    pss: 1\n"),
+        "tests[4].pss",
+        (r"pss: 1", 0),
+        r"got 1; expected true or false",
+    ),
+    BadPlan(
+        "quoted_number",
+        replace("  kp: 2.0\n", "  kp: '2.0'\n"),
+        "governor.kp",
+        (r"kp: '2.0'", 0),
+        r"got '2\.0'; expected a valid number",
+    ),
+    BadPlan(
+        "boolean_for_a_name",  # the Norway problem: YAML 1.1 reads NO as false
+        replace("  unit: Unit 1\n", "  unit: NO\n"),
+        "campaign.unit",
+        (r"unit: NO", 0),
+        r"got false, which YAML reads as a boolean .*; expected a text: quote it",
+    ),
+    BadPlan(
+        "quoted_date",
+        replace("start_date: 2027-03-08", "start_date: '2027-03-08'"),
+        "campaign.start_date",
+        (r"start_date: '2027-03-08'", 0),
+        r"got '2027-03-08', a quoted text; expected a date, YYYY-MM-DD unquoted",
+    ),
+    BadPlan(
+        "float_for_an_integer",
+        replace("  - number: 2\n", "  - number: 2.5\n"),
+        "tests[1].number",
+        (r"number: 2\.5", 0),
+        r"got 2\.5; expected a valid integer",
+    ),
+    # ------------------------------------------------ texts
+    BadPlan(
+        "control_character_in_a_title",
+        replace("  title: Speed governor and turbine model validation tests\n",
+                '  title: "Speed governor\\a tests"\n'),
+        "campaign.title",
+        (r"^  title: ", 0),
+        r"got a text with a control character \(U\+0007\) at character 15; expected printable "
+        r"text on one line",
+    ),
+    BadPlan(
+        "nul_in_a_name",
+        replace("  engineer: Commissioning engineer\n", '  engineer: "Commissioning\\0"\n'),
+        "campaign.engineer",
+        (r"^  engineer: ", 0),
+        r"got a text with a control character \(U\+0000\) at character 14",
+    ),
+    BadPlan(
+        "line_break_in_a_test_title",
+        replace("    title: Negative frequency step, power feedback\n",
+                '    title: "Negative\\nstep"\n'),
+        "tests[0].title",
+        (r"title: \"Negative", 0),
+        r"got a text with a line break \(U\+000A\) at character 9; expected printable text on "
+        r"one line",
+    ),
+    BadPlan(
+        "absurdly_long_title",
+        replace("  plant: Example hydroelectric plant\n", "  plant: " + "x" * 100_000 + "\n"),
+        "campaign.plant",
+        (r"^  plant: x", 0),
+        r"got a text of 100,000 characters; expected at most 200$",
+    ),
+    BadPlan(
+        "disturbance_file_outside_the_plan_folder",
+        replace("{kind: gate_ramp, rate_pu_per_s: 0.01, ramp_duration_s: 5}",
+                "{kind: file, target: gate, path: ../../secret.csv, value_column: v}"),
+        "tests[11].disturbance.path",
+        (r"path: \.\./\.\./secret\.csv", 0),
+        r"got '\.\./\.\./secret\.csv', which leaves the plan's folder; expected a file in the "
+        r"plan's folder or below it",
+    ),
+    BadPlan(
+        "absolute_disturbance_file",
+        replace("{kind: gate_ramp, rate_pu_per_s: 0.01, ramp_duration_s: 5}",
+                "{kind: file, target: gate, path: /etc/passwd, value_column: v}"),
+        "tests[11].disturbance.path",
+        (r"path: /etc/passwd", 0),
+        r"got the absolute path '/etc/passwd'; expected a file relative to the plan's folder",
     ),
     # ------------------------------------------------ size, shape and encoding
     BadPlan(  # MemoryError after 38 s

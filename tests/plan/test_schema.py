@@ -101,8 +101,10 @@ def test_characteristics_need_exactly_one_form():
 
 
 def test_unit_checks():
-    with pytest.raises(ValidationError, match=r"stroke_open_mm: 12 mm equals stroke_closed_mm"):
-        schema.Unit.model_validate(unit_data(stroke_open_mm=12.0))
+    with pytest.raises(ValidationError, match=r"stroke_open_mm: 12\.5 mm is within 1 mm of "
+                       r"stroke_closed_mm \(12 mm\); expected the strokes of the open and the closed "
+                       r"gate to differ by at least 1 mm"):
+        schema.Unit.model_validate(unit_data(stroke_open_mm=12.5))
     with pytest.raises(
         ValidationError, match=r"gross_head_m: 2 m is not above head_loss_at_rated_flow_m \(2 m\)"
     ):
@@ -181,10 +183,43 @@ def test_reversed_calibration_table_in_mm():
         (schema.Channel, {"name": "n", "unit": "kW"}, r"Input should be 'pu', 'MW'"),
         (schema.Conduit, {"length_m": 10, "area_m2": 2, "diameter_m": 1}, r"Extra inputs are not permitted"),
         (schema.Conduit, {"length_m": float("inf"), "area_m2": 2}, r"finite number"),
+        (schema.Conduit, {"length_m": True, "area_m2": 2}, r"Input should be a valid number"),
+        (schema.Channel, {"name": "P", "scale": 0}, r"scale: 0 makes the channel a constant; "
+                                                    r"expected a multiplier other than 0"),
+        (schema.Channel, {"name": " "}, r"got an empty text \(' '\); expected a name"),
+        (schema.FrequencyRamp, {"kind": "frequency_ramp", "rate_pu_per_s": 0.01,
+                                "ramp_duration_s": 100},
+         r"ramp_duration_s: 100 s at 0.01 pu/s ends at a frequency deviation of 1 pu; expected "
+         r"at most 0.2 pu either way"),
+        (schema.GateRamp, {"kind": "gate_ramp", "rate_pu_per_s": -1, "ramp_duration_s": 3},
+         r"moves the gate set point by -3 pu; expected at most 2 pu"),
+        (schema.PolynomialCharacteristics, {"flow_vs_stroke": [0, 0.1], "power_vs_flow": [1, 0]},
+         r"flow_vs_stroke: gives 0.1 pu at full stroke \(G = 1\); expected about 1 pu"),
+        (schema.PolynomialCharacteristics, {"flow_vs_stroke": [1, 0], "power_vs_flow": [-1, 0]},
+         r"power_vs_flow: gives -1 pu at rated flow \(Q = 1\); expected about 1 pu"),
+        (schema.TableCharacteristics, {"stroke_pct": [0, 50, 100], "flow_m3s": [1, 2, 3],
+                                       "power_mw": [-3, -2, -1]},
+         r"power_mw: the last row gives -1 MW; expected a positive power at the largest stroke"),
+        (schema.SignalFile, {"kind": "file", "target": "gate", "path": "C:\\data\\x.csv",
+                             "value_column": "v"}, r"got the absolute path"),
+        (schema.SignalFile, {"kind": "file", "target": "gate", "path": "a/../../x.csv",
+                             "value_column": "v"}, r"which leaves the plan's folder"),
+        (schema.Expectation, {"text": "x", "signal": "gate"},
+         r"metric: missing; a signal needs a metric computed on it"),
+        (schema.Expectation, {"text": "x" * 2001}, r"String should have at most 2000 characters"),
+        (schema.Expectation, {"text": "two\nlines\tand a tab"}, None),
+        (schema.Expectation, {"metric": "resonance_hz", "signal": "gate", "min": 0},
+         r"signal: resonance_hz is not computed on gate; expected one of TU_pelec"),
+        (schema.CampaignInfo, {"title": "t", "plant": "p", "unit": "u", "engineer": "e",
+                               "start_date": __import__("datetime").date(9999, 1, 1)},
+         r"less than or equal to 2199-12-31"),
     ],
     ids=lambda v: v.__name__ if isinstance(v, type) else None,
 )
 def test_section_checks(model, data, message):
+    if message is None:  # accepted
+        model.model_validate(data)
+        return
     with pytest.raises(ValidationError, match=message):
         model.model_validate(data)
 
@@ -231,3 +266,38 @@ def test_elastic_segments_coarse_enough_load():
 def test_signals_are_the_bench_names():
     assert schema.SIGNALS == ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "Sim_pmec",
                               "Sim_pelec", "head", "flow", "pss_dv", "pmec")
+
+
+def _plan_with(old: str, new: str):
+    return parse_plan(replace(old, new)(example_text()), source="p.yaml")
+
+
+def test_unit_cross_checks():
+    with pytest.raises(ValidationError, match=r"conduits: give Tw = 2\.888e\+06 s by Equation 1 "
+                       r".*expected a water starting time from 0\.01 to 20 s"):
+        schema.Unit.model_validate(unit_data(conduits=[{"length_m": 100_000, "area_m2": 0.01}]))
+    with pytest.raises(ValidationError, match=r"rated_turbine_power_mw: 95 MW for a generator of "
+                       r"1000 MVA; expected 0\.2 to 2 times rated_mva"):
+        schema.Unit.model_validate(unit_data(rated_mva=1000))
+
+
+def test_plan_cross_checks():
+    with pytest.raises(PlanError, match=r"extensions\.tailwater_rise\.rise_m_per_m3s: 0\.5 m per "
+                       r"m3/s raises the tailwater by 85 m at rated flow; expected at most half"):
+        _plan_with("steady_state:\n", "extensions:\n  tailwater_rise: {rise_m_per_m3s: 0.5}\n"
+                   "\nsteady_state:\n")
+    with pytest.raises(PlanError, match=r"tests\[11\]\.anticipated\[0\]\.metric: droop_pu is "
+                       r"computed on step, frequency-ramp, load-step and file tests only, and test "
+                       r"#12 is a open_loop gate_ramp test"):
+        _plan_with("        metric: water_hammer_depth\n        signal: TU_pelec\n        max: 0.0\n"
+                   "\n  - number: 13", "        metric: droop_pu\n        max: 0.0\n\n  - number: 13")
+    with pytest.raises(PlanError, match=r"tests\[0\]\.duration_s: test #1: 300 s at "
+                       r"simulation\.step_s 1e-05 s is 3e\+07 steps; expected at most 20,000,000"):
+        _plan_with("simulation:\n  step_s: 0.001\n", "simulation:\n  step_s: 0.00001\n")
+
+
+def test_strict_types_keep_what_yaml_reads_as_numbers_and_dates():
+    plan = _plan_with("  step_s: 0.001\n", "  step_s: 1e-3\n")  # YAML 1.1 reads 1e-3 as a text
+    assert plan.simulation.step_s == 0.001
+    assert plan.unit.rated_mva == 100 and isinstance(plan.unit.rated_mva, float)
+    assert plan.tests[0].number == 1 and plan.campaign.start_date.isoformat() == "2027-03-08"
