@@ -641,11 +641,11 @@ BAD_PLANS = [
         (r"^  engineer: ", 0),
         r"got a text with a control character \(U\+0000\) at character 14",
     ),
-    BadPlan(
+    BadPlan(  # on test #2: at line 100, rich printed test #1's 'file:100:' as an emoji
         "line_break_in_a_test_title",
-        replace("    title: Negative frequency step, power feedback\n",
+        replace("    title: Frequency sweep 0.01-5 Hz, gate feedback\n",
                 '    title: "Negative\\nstep"\n'),
-        "tests[0].title",
+        "tests[1].title",
         (r"title: \"Negative", 0),
         r"got a text with a line break \(U\+000A\) at character 9; expected printable text on "
         r"one line",
