@@ -747,9 +747,12 @@ class SurgeTank(_Model):
     gross-to-net loss), so the steady state is that of the plan without a tank.
     """
 
-    tunnel_length_m: float = Field(gt=0, le=1e6, description="Headrace tunnel length [m].")
-    tunnel_area_m2: float = Field(gt=0, le=1e4, description="Headrace tunnel section [m2].")
-    tank_area_m2: float = Field(gt=0, le=1e7, description="Surge chamber section [m2].")
+    # the physics is in the tunnel's water starting time and the tank's filling time, checked
+    # with the unit's rated flow and head (Plan); the dimensions only need to be positive
+    # (validation's surge-tank hypothesis writes a 1 m2 tunnel of the length its Tw needs)
+    tunnel_length_m: float = Field(gt=0, le=1e10, description="Headrace tunnel length [m].")
+    tunnel_area_m2: float = Field(gt=0, le=1e6, description="Headrace tunnel section [m2].")
+    tank_area_m2: float = Field(gt=0, le=1e9, description="Surge chamber section [m2].")
     tunnel_head_loss_m: float = Field(
         0.0, ge=0, le=2000,
         description="Part of the head loss at rated flow that occurs in the tunnel [m].",

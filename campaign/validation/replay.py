@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.step import levels
-from ..plan.schema import OperatingPoint, Plan, Test
+from ..plan.schema import Plan, Test
 from ..simulator import SimulationResult, simulate
 
 REPLAYED = {"open_loop": "freq_dev", "closed_loop": "Sim_pelec"}
@@ -31,7 +31,8 @@ def replay_test(plan: Plan, test: Test, trace) -> tuple[Test, tuple | None, bool
     power_mw = op.power_mw
     if "TU_pelec" in s:
         power_mw = levels(t, s["TU_pelec"], test.start_s).initial * plan.unit.rated_turbine_power_mw
-    new_op = OperatingPoint(power_mw=power_mw, stroke_pct=op.stroke_pct, gross_head_m=op.gross_head_m)
+    # not validated: a measured power the unit cannot give is initial_conditions' SimulationError
+    new_op = op.model_copy(update={"power_mw": power_mw})
     replayed = test.model_copy(update={"operating_point": new_op})
     kind = test.disturbance.kind
     signal = None

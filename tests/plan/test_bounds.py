@@ -261,3 +261,31 @@ def test_every_numeric_key_has_a_range():
             if number and (m.__name__, name) not in {("Recording", "disturbance_time_s"),
                                                      ("TableCharacteristics", "stroke_pct")}:
                 assert len(_ends(bounds)) == 2, (m.__name__, name, bounds)
+
+
+def _high_head_unit(data: dict) -> dict:
+    """A 1950 m, 1 m3/s Pelton-like unit: the largest head over flow a plan takes."""
+    data["unit"].update(rated_net_head_m=1950, gross_head_m=1990, rated_flow_m3s=1.0,
+                        rated_turbine_power_mw=18.1, rated_mva=20, head_loss_at_rated_flow_m=20,
+                        water_starting_time_s=1.0)
+    data["unit"].pop("conduits")
+    data["tests"] = [t for t in data["tests"] if t["number"] == 1]
+    data["tests"][0].update(operating_point={"stroke_pct": 70}, anticipated=[])
+    return data
+
+
+@pytest.mark.parametrize("unit", ["example", "high head"])
+def test_validation_hypotheses_at_their_bounds_write_plans_that_load(unit):
+    # campaign validate builds extensions with the schema's models and writes the plan with
+    # them: the schema's ranges must hold every value a hypothesis can fit
+    from campaign.validation.hypotheses import LIBRARY
+
+    data = yaml.safe_load(example_text())
+    plan = parse_plan(yaml.dump(_high_head_unit(data) if unit == "high head" else data,
+                                Dumper=DUMPER, sort_keys=False))
+    for hypothesis in LIBRARY:
+        for end in ("lower", "upper"):
+            values = {p.name: getattr(p, end) for p in hypothesis.parameters}
+            fitted = hypothesis.apply(plan, values)
+            text = yaml.dump(fitted.model_dump(exclude_none=True), Dumper=DUMPER, sort_keys=False)
+            parse_plan(text, source=f"{hypothesis.name} at its {end} bounds")
