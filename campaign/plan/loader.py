@@ -72,8 +72,6 @@ class _Open:
     """A mapping or list the event scan is inside, to name the key paths."""
 
     path: tuple
-    start: int
-    anchor: str | None
     mapping: bool
     index: int = 0
     key: object = None
@@ -171,7 +169,7 @@ def _locate(text: str, loader_class, n_events: int) -> tuple[int, tuple]:
                 stack.pop()
                 _child_done(stack, event)
             elif isinstance(event, yaml.CollectionStartEvent):
-                stack.append(_Open(_child_path(stack, event), 0, None,
+                stack.append(_Open(_child_path(stack, event),
                                    isinstance(event, yaml.MappingStartEvent)))
             elif isinstance(event, yaml.NodeEvent):
                 _child_done(stack, event)
