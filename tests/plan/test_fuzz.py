@@ -27,8 +27,9 @@ from campaign.simulator import initial_conditions
 from .cases import example_text
 
 SEED = 20270308
-N_PLANS = 1200
-"""Mutated plans per run: about 25 s of CPU (PyYAML reads and writes a plan in ~20 ms, and a
+N_PLANS = 1000
+"""Mutated plans per run: 23 s alone on the project's 2-core machine, 29 s after the other
+plan tests in the same process (PyYAML writes and reads a plan in ~20 ms, and reads a
 broken one again with its Python parser, for the better message)."""
 CLEAN = re.compile(r"^p\.yaml:\d+: \S")
 DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -173,6 +174,18 @@ def test_mutated_plans_give_a_plan_or_one_clean_line():
     messages: Counter = Counter()
     crashes = []
     began, began_cpu = time.perf_counter(), time.process_time()
+    _run(rng, base, base_text, outcomes, messages, crashes)
+    elapsed, cpu = time.perf_counter() - began, time.process_time() - began_cpu
+    print(f"\n{N_PLANS} mutated plans in {elapsed:.1f} s ({cpu:.1f} s of CPU): {dict(outcomes)}")
+    print("most frequent error locations:", messages.most_common(8))
+    assert not crashes, f"{len(crashes)} crash(es), the first: {crashes[:5]}"
+    # the fuzz reaches both sides: errors, and valid plans that run to their initial conditions
+    assert outcomes["PlanError"] > N_PLANS / 4
+    assert outcomes["valid plan"] > N_PLANS / 20
+    assert outcomes["initial conditions"] > 0
+
+
+def _run(rng, base, base_text, outcomes, messages, crashes):
     for text, what in _variants(rng, base, base_text):
         try:
             plan = parse_plan(text, source="p.yaml")
@@ -195,11 +208,3 @@ def test_mutated_plans_give_a_plan_or_one_clean_line():
             outcomes["SimulationError"] += 1
         except Exception as exc:  # noqa: BLE001
             crashes.append((what, f"initial_conditions: {type(exc).__name__}: {exc}"[:300]))
-    elapsed, cpu = time.perf_counter() - began, time.process_time() - began_cpu
-    print(f"\n{N_PLANS} mutated plans in {elapsed:.1f} s ({cpu:.1f} s of CPU): {dict(outcomes)}")
-    print("most frequent error locations:", messages.most_common(8))
-    assert not crashes, f"{len(crashes)} crash(es), the first: {crashes[:5]}"
-    # the fuzz reaches both sides: errors, and valid plans that run to their initial conditions
-    assert outcomes["PlanError"] > N_PLANS / 4
-    assert outcomes["valid plan"] > N_PLANS / 20
-    assert outcomes["initial conditions"] > 0
