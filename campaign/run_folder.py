@@ -592,7 +592,7 @@ def keep_earlier_validation(folder: Path) -> str | None:
     os.replace(current, folder / f"validation-{k}.json")
     if (folder / "validation").is_dir():
         os.replace(folder / "validation", folder / f"validation-{k}")
-    return f"{current} ({desc}) kept as validation-{k}.json"
+    return f"{VALIDATION} ({desc}) kept as validation-{k}.json"
 
 
 # ------------------------------------------------------------------------ reports

@@ -185,7 +185,7 @@ PLAN_CASES = [
          r"plan.yaml.*UTF-8"),
     Case("plan is a list", plan_file("- 1\n- 2\n"), r"plan.yaml"),
     Case("plan is a scalar", plan_file("hello\n"), r"plan.yaml"),
-    Case("plan 60 MB", _huge, r"plan.yaml.*MB"),
+    Case("plan 60 MB", _huge, r"plan.yaml: the file is 60,000,000 bytes, more than"),
     Case("plan alias bomb", plan_file(billion_laughs()), r"plan.yaml.*alias"),
     Case("plan nested 10000 deep", plan_file("a: " + "[" * 10000 + "]" * 10000 + "\n"),
          r"plan.yaml"),

@@ -421,7 +421,13 @@ def test_cli_json_equals_validation_json(campaign_of, tmp_path):
     on_disk = json.loads((copy / "validation.json").read_text())
     assert json.loads(result.stdout) == on_disk
     assert on_disk["tests"] == [1, 4]
-    assert on_disk == validate_run(copy, tests=[1, 4], workers=1)  # the library call
+    again = tmp_path / "again"
+    shutil.copytree(c.run_dir, again)
+
+    def same(d):  # but for when and where it was made
+        return {k: v for k, v in d.items() if k not in ("created", "run")}
+
+    assert same(on_disk) == same(validate_run(again, tests=[1, 4], workers=1))  # the library
 
 
 def test_cli_refuses_a_sim_run(tmp_path):
