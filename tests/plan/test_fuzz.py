@@ -27,10 +27,12 @@ from campaign.simulator import initial_conditions
 from .cases import example_text
 
 SEED = 20270308
-N_PLANS = 1000
-"""Mutated plans per run: 23 s alone on the project's 2-core machine, 29 s after the other
-plan tests in the same process (PyYAML writes and reads a plan in ~20 ms, and reads a
-broken one again with its Python parser, for the better message)."""
+N_PLANS = 3000
+"""Mutated plans per run."""
+FUZZ_TESTS = (1, 2, 3, 4, 5, 10, 12)
+"""The example's tests the mutated plans keep: one of every kind (step, sweep, sinus, load
+step with and without the PSS, frequency ramp, gate ramp), with the anchors the others use.
+The other nine repeat their keys, and would make every plan twice as slow to read."""
 CLEAN = re.compile(r"^p\.yaml:\d+: \S")
 DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
@@ -166,9 +168,25 @@ def _variants(rng, base: dict, base_text: str):
         yield text, what
 
 
+def fuzz_base_text() -> str:
+    """The example's text with only the tests :data:`FUZZ_TESTS` (comments and anchors kept)."""
+    head, *blocks = re.split(r"(?m)^(?=  - number: )", example_text())
+    keep = [b for b in blocks if int(re.match(r"  - number: (\d+)", b)[1]) in FUZZ_TESTS]
+    return head + "".join(keep)
+
+
+def test_the_fuzz_base_is_a_valid_plan_with_every_kind_of_test():
+    plan = parse_plan(fuzz_base_text(), source="p.yaml")
+    assert [t.number for t in plan.tests] == list(FUZZ_TESTS)
+    assert {t.disturbance.kind for t in plan.tests} == {
+        "frequency_step", "frequency_sweep", "sinus", "load_step", "frequency_ramp",
+        "gate_ramp"}
+    assert any(t.pss for t in plan.tests)
+
+
 def test_mutated_plans_give_a_plan_or_one_clean_line():
     rng = np.random.default_rng(SEED)
-    base_text = example_text()
+    base_text = fuzz_base_text()
     base = pickle.dumps(yaml.safe_load(base_text))
     outcomes: Counter = Counter()
     messages: Counter = Counter()
