@@ -353,6 +353,14 @@ def fit_table(title: str | None, layouts: list[list[Col]], width: int) -> Table:
     return table
 
 
+def percent(fraction: float, digits: int = 2, signed: bool = False) -> str:
+    """A fraction in per cent, rounded; a value that rounds to zero is 0, never -0."""
+    value = round(100 * fraction, digits) + 0.0
+    if value == 0:
+        value = 0.0
+    return f"{value:{'+' if signed and value else ''}.{digits}f} %"
+
+
 def _plural(n: int, word: str) -> str:
     return f"{n} {word}" if n == 1 else f"{n} {word}s"
 
@@ -662,9 +670,9 @@ def render_validation(result: dict, out: Console) -> None:
     out.print(fit_table("NRMSE: plan's model, extended model", [[
         Col("#", [n for n, _, _ in rows], justify="right"),
         Col("signal", [s for _, s, _ in rows]),
-        Col("plan", [f"{100 * v['baseline']:.2f} %" for *_, v in rows], justify="right"),
-        Col("extended", [f"{100 * v['extended']:.2f} %" for *_, v in rows], justify="right"),
-        Col("gain", [f"{100 * (v['baseline'] - v['extended']):+.2f} %" for *_, v in rows],
+        Col("plan", [percent(v["baseline"]) for *_, v in rows], justify="right"),
+        Col("extended", [percent(v["extended"]) for *_, v in rows], justify="right"),
+        Col("gain", [percent(v["baseline"] - v["extended"], signed=True) for *_, v in rows],
             justify="right"),
     ]], out.width))
     ranking = result["ranking"]
@@ -676,15 +684,16 @@ def render_validation(result: dict, out: Console) -> None:
         head = [Col("round", [str(r["round"]) for r in ranking], justify="right", drop=3)]
         tail = [
             Col("ΔBIC", [f"{r['delta_bic']:.0f}" for r in ranking], justify="right"),
-            Col("removed", [f"{100 * r['residual_share_removed']:.0f} %" for r in ranking],
+            Col("removed", [percent(r["residual_share_removed"], 0) for r in ranking],
                 justify="right", drop=2),
             Col("cross-val.", [r["cross_validation"] for r in ranking], justify="right",
                 drop=1),
             Col("kept", ["yes" if r["kept"] else "" for r in ranking]),
         ]
         name = Col("hypothesis", [r["name"] for r in ranking])
-        stacked = Col("hypothesis / parameters", [
-            Text(r["name"]) + Text("".join(f"\n {p}" for p in ps), style="cyan")
+        stacked = Col("hypothesis / parameters", [  # 'name = value' wraps before the '='
+            Text(r["name"]) + Text("".join(f"\n {p.replace('=', ' = ')}" for p in ps),
+                                   style="cyan")
             for r, ps in zip(ranking, params, strict=True)], wrap=True, cap=None)
         out.print(fit_table("Hypotheses tried", [
             [*head, name, *tail, Col("parameters", [", ".join(p) for p in params],

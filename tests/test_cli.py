@@ -526,3 +526,13 @@ def test_keyboard_interrupt_is_one_line_and_exit_130(monkeypatch):
     result = invoke("plan", EXAMPLE)
     assert result.exit_code == 130
     assert result.err == "interrupted\n"
+
+
+def test_percentages_never_print_a_negative_zero():
+    from campaign.cli import percent
+
+    assert percent(-4e-18) == "0.00 %"
+    assert percent(-4e-5, signed=True) == "0.00 %"
+    assert percent(0.0022, signed=True) == "+0.22 %"
+    assert percent(-0.004, 0) == "0 %"
+    assert percent(-0.0151, 1) == "-1.5 %"
