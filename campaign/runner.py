@@ -231,7 +231,7 @@ def run_plan(
     ----------
     plan_path : path
         The plan file, or a run folder: then its own plan and the copies of its inputs are
-        run again.
+        run again (its own tests, if ``tests`` is absent).
     out : path, optional
         The run folder to create; ``runs/<plan>-<time>`` if absent. It must not exist.
     source : {'sim', 'bench'}
@@ -251,6 +251,8 @@ def run_plan(
     progress("Reading the plan", 0, None, str(plan_path))
     plan_path, plan_dir, earlier = _resolve_plan(Path(plan_path))
     plan = load_plan(plan_path)
+    if earlier is not None and tests is None:  # a run folder runs again the tests it ran
+        tests = [e["number"] for e in earlier.manifest["tests"]]
     plan_bytes = plan_path.read_bytes()  # the plan as run, even if edited meanwhile
     if source not in ("sim", "bench"):
         raise RunError(f"--source {source}: unknown source; expected 'sim' or 'bench'")

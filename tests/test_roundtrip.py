@@ -70,7 +70,7 @@ def test_a_recording_in_each_format_gives_the_simulated_results(tmp_path, fmt):
 
     # the run folder runs again from its own copies, with the original inputs gone
     shutil.rmtree(tmp_path / "bench")
-    again = run_plan(bench.folder, out=tmp_path / "run-again", source="bench")
+    again = run_plan(bench.folder, out=tmp_path / "run-again", source="bench")  # its tests
     res_again = json.loads((again.folder / "results.json").read_text())["tests"]
     assert res_again == res_bench
 

@@ -140,6 +140,15 @@ def test_a_run_folder_runs_again_from_itself(run, tmp_path):
         run_plan(run, out=tmp_path / "again2")
 
 
+def test_a_bench_run_folder_runs_again_its_own_tests(tmp_path):
+    first = run_plan(short_plan(tmp_path), out=tmp_path / "b1", source="bench", tests=[1])
+    again = run_plan(first.folder, out=tmp_path / "b2", source="bench")  # not test #4
+    assert list(again.results) == [1]
+    a, b = (json.loads((f / "results.json").read_text())["tests"]
+            for f in (first.folder, again.folder))
+    assert a == b
+
+
 def test_inputs_mirror_the_plan_folder(tmp_path):
     plan_dir = tmp_path / "campaigns" / "unit3"
     (plan_dir / "bench").mkdir(parents=True)
