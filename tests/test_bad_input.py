@@ -104,11 +104,13 @@ class Case:
     """A usage error of the command line itself (click's), which may take several lines."""
 
 
-def plan_file(content: bytes | str, command="plan", name="plan.yaml"):
-    def make(tmp, runs):
+def plan_file(content: bytes | str, command=("plan", "run"), name="plan.yaml"):
+    """A plan file, given to ``plan`` and to ``run`` (or to the one command named)."""
+    def make(tmp, runs, command=command[0] if isinstance(command, tuple) else command):
         path = tmp / name
         path.write_bytes(content if isinstance(content, bytes) else content.encode())
         return [command, path] + (["--out", tmp / "out"] if command == "run" else [])
+    make.commands = command if isinstance(command, tuple) else (command,)
     return make
 
 
@@ -129,13 +131,19 @@ def csv_edit(change: Callable[[list[str]], list[str]]):
 
 
 def in_run(kind: str, edit: Callable[[Path], None] | None, command="report", extra=()):
-    def make(tmp, runs):
+    """A copy of a shared run, edited; ``command`` is one command or several (a tuple)."""
+    def make(tmp, runs, command=command):
         run = tmp / "run"
         shutil.copytree(runs[kind], run)
         if edit is not None:
             edit(run)
         return [command, run, *[(a(tmp) if callable(a) else a) for a in extra]]
+    make.commands = command if isinstance(command, tuple) else (command,)
     return make
+
+
+BOTH = ("validate", "report")
+"""The commands that read a run folder."""
 
 
 def json_edit(name: str, change):
@@ -199,10 +207,8 @@ PLAN_CASES = [
     Case("plan infinity", plan_file(_replace("kp: 2.0", "kp: .inf")), r"governor.kp"),
     Case("plan 1e300 s record", plan_file(_replace("duration_s: 300", "duration_s: 1e300")),
          r"duration_s"),
-    Case("plan 1e300 s record, run", plan_file(_replace("duration_s: 300", "duration_s: 1e300"),
-                                               command="run"), r"duration_s"),
     Case("plan 1e-300 Hz sampling", plan_file(_replace("sample_rate_hz: 100",
-                                                       "sample_rate_hz: 1e-300"), command="run"),
+                                                       "sample_rate_hz: 1e-300")),
          r"sample_rate_hz"),
     Case("plan position_min -1e300", plan_file(_replace("position_min_pu: 0.0",
                                                         "position_min_pu: -1e300")),
@@ -259,16 +265,17 @@ RUN_CASES = [
          r"no such run folder|not a run folder"),
     Case("run folder empty", lambda tmp, runs: ["validate", tmp], r"not a run folder"),
     Case("manifest is a list", in_run("bench", json_edit("manifest.json", lambda m: [m]),
-                                      "validate"), r"manifest.json: expected a JSON object"),
-    Case("manifest not JSON", in_run("sim", lambda r: (r / "manifest.json").write_text("{x")),
+                                      BOTH), r"manifest.json: expected a JSON object"),
+    Case("manifest not JSON", in_run("bench", lambda r: (r / "manifest.json").write_text("{x"),
+                                     BOTH),
          r"manifest.json:1: not valid JSON"),
-    Case("manifest not UTF-8", in_run("sim", lambda r: (r / "manifest.json").write_bytes(
-        b"\xff\xfe{}")), r"manifest.json: not UTF-8"),
+    Case("manifest not UTF-8", in_run("bench", lambda r: (r / "manifest.json").write_bytes(
+        b"\xff\xfe{}"), BOTH), r"manifest.json: not UTF-8"),
     Case("manifest test without trace", in_run("bench", json_edit(
-        "manifest.json", lambda m: m["tests"][0].pop("trace")), "validate"),
+        "manifest.json", lambda m: m["tests"][0].pop("trace")), BOTH),
          r"tests\[0\].trace: missing"),
-    Case("manifest test number 'x'", in_run("sim", json_edit(
-        "manifest.json", lambda m: m["tests"][0].update(number="x"))),
+    Case("manifest test number 'x'", in_run("bench", json_edit(
+        "manifest.json", lambda m: m["tests"][0].update(number="x")), BOTH),
          r"tests\[0\].number: 'x'"),
     Case("results with a null test", in_run("sim", json_edit(
         "results.json", lambda r: r["tests"].update({"1": None}))), r"results.json: tests.1: null"),
@@ -282,13 +289,13 @@ RUN_CASES = [
         "manifest.json", lambda m: m["tests"][0].update(trace="../../outside/fake-trace.csv")),
         "validate"), r"leaves the run folder"),
     Case("trace absolute", in_run("bench", json_edit(
-        "manifest.json", lambda m: m["tests"][0].update(trace="/etc/passwd")), "validate"),
+        "manifest.json", lambda m: m["tests"][0].update(trace="/etc/passwd")), BOTH),
          r"absolute path"),
     Case("trace of text", in_run("bench", lambda r: (r / "tests/1/trace.csv").write_text(
-        "time_s,gate_pu\n0,a\n1,b\n"), "validate"), r"trace.csv: column 'gate_pu' holds text"),
+        "time_s,gate_pu\n0,a\n1,b\n"), BOTH), r"trace.csv: column 'gate_pu' holds text"),
     Case("trace missing", in_run("bench", lambda r: (r / "tests/1/trace.csv").unlink(),
-                                 "validate"), r"trace.csv: no such trace"),
-    Case("plan copy broken", in_run("sim", _plan_broken), r"plan.yaml:1"),
+                                 BOTH), r"trace.csv: no such trace"),
+    Case("plan copy broken", in_run("bench", _plan_broken, BOTH), r"plan.yaml:1"),
     Case("validate a simulated run", in_run("sim", None, "validate"), r"needs a bench run"),
     Case("validate a test not in the run", in_run("bench", None, "validate", ["--tests", "2"]),
          r"--tests: #2 not in the run"),
@@ -327,12 +334,16 @@ ARGUMENT_CASES = [
          usage=True),
 ]
 
-CASES = PLAN_CASES + RECORDING_CASES + RUN_CASES + ARGUMENT_CASES
+CASES = [(case, command) for case in PLAN_CASES + RECORDING_CASES + RUN_CASES + ARGUMENT_CASES
+         for command in getattr(case.make, "commands", (None,))]
+"""Each case through every command it applies to (a plan through plan and run, a run folder
+through validate and report)."""
 
 
-@pytest.mark.parametrize("case", CASES, ids=lambda c: c.id)
-def test_bad_input_is_one_line_and_exit_2(case, runs, tmp_path):
-    args = case.make(tmp_path, runs)
+@pytest.mark.parametrize("case, command", CASES,
+                         ids=[f"{c.id}, {m}" if m else c.id for c, m in CASES])
+def test_bad_input_is_one_line_and_exit_2(case, command, runs, tmp_path):
+    args = case.make(tmp_path, runs) if command is None else case.make(tmp_path, runs, command)
     before = snapshot(tmp_path)
     result = invoke(*args)
     assert result.exit_code == 2, (result.exit_code, result.exception, result.output)
