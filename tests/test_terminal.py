@@ -199,8 +199,11 @@ def test_tables_fit_the_width_without_breaking_identifiers(width, sim_run, workd
         assert max(cell_len(line) for line in lines) <= width, (render.__name__, lines)
         assert not identifiers(*lines) - known, (render.__name__, "\n".join(lines))
     lines = printed(render_validation, SYNTHETIC_VALIDATION, width)
-    assert any("tunnel_water_starting_time_s=1" in line for line in lines)
-    assert any("dead_time_s=0.3004" in line for line in lines)
+    joined = re.sub(r"\s+", "", "".join(lines))  # a parameter may wrap before its '='
+    for name, value in (("tunnel_water_starting_time_s", "1"), ("tank_filling_time_s", "3000"),
+                        ("dead_time_s", "0.3004"), ("flow_gain", "1.001")):
+        assert f"{name}={value}" in joined, (width, "\n".join(lines))  # whole, never cut
+    assert "…" not in "".join(lines)
 
 
 @pytest.mark.parametrize("width", [40, 80, 132])
