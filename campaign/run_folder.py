@@ -148,6 +148,14 @@ def inside(folder: Path, name: str | os.PathLike, what: str) -> Path:
     return resolved
 
 
+def write_columns_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
+    """Write equal-length columns of numbers as CSV: a header of their names, then each row
+    to 7 significant digits (numpy's writer: four times faster than pandas' for this)."""
+    names = list(columns)
+    table = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    np.savetxt(path, table, fmt="%.7g", delimiter=",", header=",".join(names), comments="")
+
+
 def read_json(path: Path) -> dict:
     """A JSON object from a file of the run folder, one line of RunError if it is not one."""
     try:

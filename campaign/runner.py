@@ -49,7 +49,8 @@ def _versions() -> dict[str, str]:
 
 def write_trace(trace, path: Path) -> None:
     """Write a test's trace as CSV: ``time_s`` and each signal with its unit suffix."""
-    trace.to_pandas().to_csv(path, index=False, float_format="%.7g")
+    frame = trace.to_pandas()
+    rf.write_columns_csv(path, {c: frame[c].to_numpy() for c in frame.columns})
 
 
 def read_signal_file(plan_dir: Path, test) -> tuple:

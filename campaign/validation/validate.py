@@ -16,7 +16,6 @@ from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import yaml
 
 from ..analysis.results import analyse_test
@@ -34,6 +33,7 @@ from ..run_folder import (
     remove_stale_partials,
     sha256_file,
     update_manifest,
+    write_columns_csv,
 )
 from . import hypotheses as hyp
 from .compare import compare_signal
@@ -385,7 +385,7 @@ def _write_overlays(folder: Path, numbers, traces, base, ext, classical) -> None
             for sig in ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pelec"):
                 if sig in src and sig in traces[n].signals:
                     data[f"{sig}_{label}_pu"] = src[sig]
-        pd.DataFrame(data).to_csv(folder / f"{n}.csv", index=False, float_format="%.7g")
+        write_columns_csv(folder / f"{n}.csv", data)
 
 
 def write_extended_plan(original: Path, extended: Plan, out: str | Path) -> None:
