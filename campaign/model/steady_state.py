@@ -34,9 +34,23 @@ class OperatingState:
 
 
 def _gate_flow(characteristics, stroke_pu, turbine_model):
+    """q_g(G) [pu], clipped below at :data:`MIN_GATE_FLOW_PU` (scalar or array)."""
     if turbine_model == "ieee":
-        return max(float(stroke_pu), MIN_GATE_FLOW_PU)
-    return max(float(characteristics.flow_of_stroke(stroke_pu)), MIN_GATE_FLOW_PU)
+        return np.maximum(np.asarray(stroke_pu, dtype=float), MIN_GATE_FLOW_PU)
+    return np.maximum(characteristics.flow_of_stroke(stroke_pu), MIN_GATE_FLOW_PU)
+
+
+def _steady(characteristics, stroke_pu, gross_head_pu, phi_pu, turbine_model="characteristic",
+            no_load_flow_pu=0.0, turbine_gain_at=1.0):
+    """(q_g, q, h, p) [pu] at strokes ``stroke_pu`` (a scalar or an array of them)."""
+    qg = _gate_flow(characteristics, stroke_pu, turbine_model)
+    q = qg * np.sqrt(gross_head_pu / (1.0 + phi_pu * qg * qg))
+    h = gross_head_pu - phi_pu * q * q
+    if turbine_model == "ieee":
+        p = turbine_gain_at * h * (q - no_load_flow_pu)
+    else:
+        p = h * characteristics.power_of_flow(q)
+    return qg, q, h, p
 
 
 def state_at_stroke(
@@ -64,14 +78,10 @@ def state_at_stroke(
         'ieee' uses ``q = G sqrt(h)`` and ``p = At h (q - q_nl)``; the others the
         characteristics.
     """
-    qg = _gate_flow(characteristics, stroke_pu, turbine_model)
-    q = qg * np.sqrt(gross_head_pu / (1.0 + phi_pu * qg * qg))
-    h = gross_head_pu - phi_pu * q * q
-    if turbine_model == "ieee":
-        p = turbine_gain_at * h * (q - no_load_flow_pu)
-    else:
-        p = h * float(characteristics.power_of_flow(q))
-    return OperatingState(float(stroke_pu), qg, float(q), float(h), gross_head_pu, float(p))
+    qg, q, h, p = _steady(characteristics, stroke_pu, gross_head_pu, phi_pu, turbine_model,
+                          no_load_flow_pu, turbine_gain_at)
+    return OperatingState(float(stroke_pu), float(qg), float(q), float(h), gross_head_pu,
+                          float(p))
 
 
 def state_at_power(
@@ -96,7 +106,8 @@ def state_at_power(
         return state_at_stroke(characteristics, g, gross_head_pu, phi_pu, **kwargs).power_pu - power_pu
 
     grid = np.linspace(lo, hi, 41)
-    powers = np.array([residual(g) + power_pu for g in grid])
+    powers = np.asarray(_steady(characteristics, grid, gross_head_pu, phi_pu, **kwargs)[3],
+                        dtype=float) * np.ones_like(grid)
     if not (powers.min() <= power_pu <= powers.max()):
         raise ValueError(
             f"{power_pu:.4g} pu is not reachable at gross head {gross_head_pu:.4g} pu: the "
