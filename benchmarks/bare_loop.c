@@ -18,7 +18,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-/* indices of the packed parameter array (campaign/simulator/kernel.py, _NAMES) */
+/* the parameters, by name: benchmarks/simulator.py rearranges the kernel's packed array
+   (campaign/simulator/kernel.py, SLOTS) into this order by these names */
 enum {
     DT, MODE, EMULATION, TURBINE, KP, KI, KD_OVER_TD, A_TD, R, FB, A_PT, A_TF, DB, UMIN, UMAX,
     REF0, KV, A_TV, VALVE_TABLE, OPEN_RATE, CLOSE_RATE, GMIN, GMAX, DEAD_STEPS, BACKLASH, A_PL,

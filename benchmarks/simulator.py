@@ -110,6 +110,33 @@ def _ptr(a: np.ndarray):
     return a.ctypes.data_as(_D)
 
 
+def c_slots() -> list[str]:
+    """The C loop's parameter names, in the order of its enum (read from bare_loop.c)."""
+    import re
+
+    text = SOURCE.read_text()
+    body = re.search(r"enum \{([^}]*N_PARAMS)\s*\}", text)
+    if body is None:
+        raise SystemExit(f"{SOURCE.name}: no parameter enum ending in N_PARAMS")
+    names = [n.strip() for n in body.group(1).split(",")]
+    return names[:-1]
+
+
+def c_parameters(p: np.ndarray) -> np.ndarray:
+    """The kernel's packed parameters rearranged, by name, into the C loop's enum order.
+
+    The C loop keeps its own enum; a name the kernel's layout does not have is an error here,
+    so the two layouts cannot drift apart silently.
+    """
+    from campaign.simulator.kernel import SLOTS
+
+    missing = [n for n in c_slots() if n not in SLOTS]
+    if missing:
+        raise SystemExit(f"{SOURCE.name}: parameters {missing} are not slots of the kernel's "
+                         "packed parameters (campaign.simulator.kernel.SLOTS)")
+    return np.ascontiguousarray([p[SLOTS.index(n)] for n in c_slots()], dtype=float)
+
+
 def _check_assumptions(func: str, p: np.ndarray, bands: np.ndarray, dpar: np.ndarray):
     """The C functions are written for their cases only: refuse anything else."""
     from campaign.simulator.kernel import P
@@ -163,7 +190,9 @@ class Case:
         self.dpar, self.samples = _disturbance(plan, self.test, None, self.p)
         self.bands = np.ascontiguousarray(setup.bands, dtype=float)
         self.curves = setup.curves
+        self.states = setup.states
         _check_assumptions(func, self.p, self.bands, self.dpar)
+        self.p_c = c_parameters(self.p)
         self.out = np.full((self.n_out, N_OUT), np.nan)  # the C loop's record
         self.info = np.zeros(3)
         self._kout = np.empty((self.n_out, N_OUT))  # run_kernel's, when timed alone
@@ -176,9 +205,9 @@ class Case:
         fn = getattr(lib, func)
         tail = [self.n_steps, self.n_sub, _ptr(self.out)]
         if func == "baseline_sweep":
-            self._call = lambda: fn(_ptr(self.p), _ptr(self.dpar), *curve_args, *tail)
+            self._call = lambda: fn(_ptr(self.p_c), _ptr(self.dpar), *curve_args, *tail)
         else:
-            args = [_ptr(self.p), _ptr(self.bands), _ptr(self.dpar), *curve_args, *tail,
+            args = [_ptr(self.p_c), _ptr(self.bands), _ptr(self.dpar), *curve_args, *tail,
                     _ptr(self.info)]
 
             def call():
@@ -200,8 +229,8 @@ class Case:
         """run_kernel itself, with the prepared inputs (no setup, no result building)."""
         from campaign.simulator.kernel import run_kernel
 
-        run_kernel(self.p, self.bands, *self.curves, self.dpar, self.samples, self.n_steps,
-                   self.n_sub, self._kout, self._kinfo)
+        run_kernel(self.p, tuple(a.copy() for a in self.states), self.bands, self.curves,
+                   self.dpar, self.samples, self.n_steps, self.n_sub, self._kout, self._kinfo)
 
 
 def best_time(fn, first_s: float) -> float:

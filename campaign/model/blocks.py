@@ -1,4 +1,4 @@
-"""Nonlinear and dynamic building blocks, each a small pure function (compiled with numba).
+"""Nonlinear and dynamic building blocks, each a small pure function (compiled into the simulator's loop).
 
 Stateful blocks take their previous state and return the new one, so that the simulator's
 loop owns every state and each block can be tested alone.
@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .jit import compiled
 
 
-@njit(cache=True)
+@compiled
 def saturation(x, lower, upper):
     """Clip ``x`` to ``[lower, upper]``."""
     if x < lower:
@@ -21,7 +21,7 @@ def saturation(x, lower, upper):
     return x
 
 
-@njit(cache=True)
+@compiled
 def dead_band(x, half_width):
     """Dead band without jump: 0 inside ``+/-half_width``, ``x -/+ half_width`` outside.
 
@@ -34,7 +34,7 @@ def dead_band(x, half_width):
     return 0.0
 
 
-@njit(cache=True)
+@compiled
 def backlash(x_in, y_prev, width):
     """Backlash (lost motion) of total ``width``: the output moves only when pushed.
 
@@ -50,7 +50,7 @@ def backlash(x_in, y_prev, width):
     return y_prev
 
 
-@njit(cache=True)
+@compiled
 def rate_limit(target, y_prev, rise_per_s, fall_per_s, dt_s):
     """Move ``y_prev`` towards ``target`` by at most ``rise_per_s dt`` up, ``fall_per_s dt`` down."""
     step = target - y_prev
@@ -63,7 +63,7 @@ def rate_limit(target, y_prev, rise_per_s, fall_per_s, dt_s):
     return target
 
 
-@njit(cache=True)
+@compiled
 def lag_gain(dt_s, time_constant_s):
     """Exact update gain of a first-order lag over one step, ``1 - exp(-dt/T)`` (1 if T = 0)."""
     if time_constant_s <= 0.0:
@@ -71,7 +71,7 @@ def lag_gain(dt_s, time_constant_s):
     return 1.0 - math.exp(-dt_s / time_constant_s)
 
 
-@njit(cache=True)
+@compiled
 def lag_step(y_prev, u, gain):
     """First-order lag 1/(1 + T s) over one step with the gain of :func:`lag_gain`.
 
@@ -82,7 +82,7 @@ def lag_step(y_prev, u, gain):
     return y_prev + gain * (u - y_prev)
 
 
-@njit(cache=True)
+@compiled
 def delay_line(buffer, write_index, value, delay_steps):
     """Pure time delay of ``delay_steps`` steps (fractional: linear interpolation).
 

@@ -8,7 +8,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from .jit import compiled
 
 G_M_S2 = 9.81
 """Acceleration of gravity [m/s2]."""
@@ -55,7 +56,7 @@ def head_loss_coefficient_pu(head_loss_at_rated_flow_m, rated_head_m):
     return head_loss_at_rated_flow_m / rated_head_m
 
 
-@njit(cache=True)
+@compiled
 def rigid_column_dq_dt(head_in_pu, head_pu, flow_pu, water_starting_time_s, phi_pu):
     """Acceleration of the water in a rigid column (Equation 4, integrated for q).
 

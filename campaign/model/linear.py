@@ -130,30 +130,37 @@ def open_loop_tfs(plan, test) -> dict[str, signal.TransferFunction]:
     operating point: ``pid_out``, ``gate``, ``pmec``, ``TU_pelec``, each per pu of injected
     frequency deviation.
     """
-    from ..simulator.core import build_setup
-    from ..simulator.kernel import P
+    from .extensions import REGISTRY
+    from .generator import swing_constants
+    from .steady_state import initial_conditions
     from .turbine import characteristics_from_plan
 
-    setup = build_setup(plan, test)
-    p = setup.p
-    st = setup.state
+    ch = characteristics_from_plan(plan.unit)
+    _, st = initial_conditions(plan, test, ch)
     gov = plan.governor
     if test.governor is not None:
         gov = gov.model_copy(update={k: v for k, v in test.governor.model_dump().items()
                                      if v is not None})
     feedback = test.feedback or gov.feedback
-    ch = characteristics_from_plan(plan.unit)
     phi = head_loss_coefficient_pu(plan.unit.head_loss_at_rated_flow_m, plan.unit.rated_net_head_m)
 
-    fmeas = _mul(_lag(gov.frequency_transducer_s), _lag(plan.extensions.frequency_transducer_lag_s))
+    def at(point):
+        """The transfer functions of the extensions that act at ``point`` (1 if none)."""
+        tfs = [e.linear[point](getattr(plan.extensions, e.key)) for e in REGISTRY
+               if isinstance(e.linear, dict) and point in e.linear]
+        return _mul(*tfs) if tfs else (np.array([1.0]), np.array([1.0]))
+
+    fmeas = _mul(_lag(gov.frequency_transducer_s), at("governor_frequency"))
     c = pid_tf(gov.kp, gov.ki_per_s, gov.kd_s, gov.derivative_filter_s)
     s = servo_tf(plan.servo.valve_gain_per_s, plan.servo.valve_time_constant_s)
     t = turbine_tf(
-        p[P.TW], phi, float(ch.flow_of_stroke.derivative(st.stroke_pu)), st.flow_pu, st.head_pu,
-        float(ch.power_of_flow(st.flow_pu)), float(ch.power_of_flow.derivative(st.flow_pu)),
+        plan.unit.tw_s, phi, float(ch.flow_of_stroke.derivative(st.stroke_pu)), st.flow_pu,
+        st.head_pu, float(ch.power_of_flow(st.flow_pu)),
+        float(ch.power_of_flow.derivative(st.flow_pu)),
     )
-    g = generator_tf(p[P.H2], p[P.KS], p[P.DG], p[P.W0])
-    pex = _lag(plan.extensions.power_transducer_lag_s)
+    sw = swing_constants(plan.unit, plan.grid)
+    g = generator_tf(sw.two_h_s, sw.synchronizing_pu_per_rad, sw.damping_pu, sw.w0_rad_s)
+    pex = at("measured_power")
     pel = _mul(pex, _lag(plan.bench.pelec_filter_s))
     r = (np.array([gov.permanent_droop_pu]), np.array([1.0]))
     if feedback == "gate":

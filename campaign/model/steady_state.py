@@ -11,11 +11,17 @@ and the stroke of a given power is found by solving ``p(G) = P0`` (monotone in G
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import brentq
 
-from .turbine import Characteristics
+from ..errors import SimulationError
+from .hydraulics import head_loss_coefficient_pu
+from .turbine import Characteristics, characteristics_from_plan
+
+if TYPE_CHECKING:
+    from ..plan.schema import Plan, Test
 
 MIN_GATE_FLOW_PU = 1e-3
 """Smallest gate flow q_g used by the model [pu]; below the no-load stroke q_g is clipped."""
@@ -119,3 +125,92 @@ def state_at_power(
         return state_at_stroke(characteristics, grid[0], gross_head_pu, phi_pu, **kwargs)
     g = brentq(residual, grid[above - 1], grid[above], xtol=1e-12)
     return state_at_stroke(characteristics, g, gross_head_pu, phi_pu, **kwargs)
+
+
+# ----------------------------------------------------------------- a test's initial state
+
+
+@dataclass(frozen=True)
+class InitialConditions:
+    """Initial conditions of a test: as planned and as computed by the model."""
+
+    power_mw: float
+    power_pu: float
+    stroke_pu: float
+    stroke_pct_planned: float | None
+    gross_head_m: float
+    net_head_m: float
+    flow_m3s: float
+    head_pu: float
+    flow_pu: float
+
+    @property
+    def stroke_pct(self) -> float:
+        return 100.0 * self.stroke_pu
+
+
+def initial_conditions(
+    plan: Plan, test: Test, characteristics: Characteristics | None = None,
+    turbine_model: str | None = None,
+) -> tuple[InitialConditions, OperatingState]:
+    """The test's steady state before the disturbance.
+
+    From the power P0 and the gross head when P0 is given (the stroke follows; the plan's
+    stated stroke is kept beside it), from the stroke otherwise.
+
+    Raises
+    ------
+    SimulationError
+        If the operating point cannot be reached (names the test and the reachable range).
+    """
+    u = plan.unit
+    ch = characteristics or characteristics_from_plan(u)
+    model = turbine_model or plan.simulation.turbine_model
+    op = test.operating_point
+    gross_m = op.gross_head_m or u.gross_head_m
+    hg = gross_m / u.rated_net_head_m
+    phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
+    kwargs = {}
+    if model == "ieee":
+        qnl = ch.no_load_flow_pu()
+        kwargs = dict(
+            turbine_model="ieee",
+            no_load_flow_pu=qnl,
+            turbine_gain_at=float(ch.power_at_rated_head_pu(1.0)) / (1.0 - qnl),
+        )
+    srange = (plan.servo.position_min_pu, plan.servo.position_max_pu)
+    where = f"tests[#{test.number}].operating_point"
+    if op.power_mw is not None:
+        p_pu = op.power_mw / u.rated_turbine_power_mw
+        try:
+            st = state_at_power(ch, p_pu, hg, phi, stroke_range_pu=srange, **kwargs)
+        except ValueError as exc:
+            raise SimulationError(
+                f"{where}.power_mw: {op.power_mw:g} MW at {gross_m:g} m gross head cannot be "
+                f"reached: {exc} (1 pu = {u.rated_turbine_power_mw:g} MW)"
+            ) from None
+    else:
+        g = op.stroke_pct / 100.0
+        if not srange[0] <= g <= srange[1]:
+            raise SimulationError(
+                f"{where}.stroke_pct: {op.stroke_pct:g} % is outside the servomotor's "
+                f"positions {100 * srange[0]:g}-{100 * srange[1]:g} %"
+            )
+        st = state_at_stroke(ch, g, hg, phi, **kwargs)
+        if st.power_pu <= 0:
+            raise SimulationError(
+                f"{where}.stroke_pct: {op.stroke_pct:g} % gives no power at {gross_m:g} m "
+                f"gross head (below the no-load stroke)"
+            )
+    ic = InitialConditions(
+        power_mw=st.power_pu * u.rated_turbine_power_mw,
+        power_pu=st.power_pu,
+        stroke_pu=st.stroke_pu,
+        stroke_pct_planned=op.stroke_pct,
+        gross_head_m=gross_m,
+        net_head_m=st.head_pu * u.rated_net_head_m,
+        flow_m3s=st.flow_pu * u.rated_flow_m3s,
+        head_pu=st.head_pu,
+        flow_pu=st.flow_pu,
+    )
+    return ic, st

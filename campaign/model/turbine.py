@@ -10,13 +10,14 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numba import njit
 from scipy.interpolate import PchipInterpolator, PPoly
+
+from .jit import compiled
 
 # ---------------------------------------------------------------- Equations 5-7
 
 
-@njit(cache=True)
+@compiled
 def francis_flow_pu(gate_flow_pu, head_pu, speed_dev_pu, a12):
     """Turbine flow from the gate's flow at rated head, the head and the speed (Equation 5).
 
@@ -36,7 +37,7 @@ def francis_flow_pu(gate_flow_pu, head_pu, speed_dev_pu, a12):
     return gate_flow_pu * (1.0 + a12 * speed_dev_pu) * np.sqrt(head_pu)
 
 
-@njit(cache=True)
+@compiled
 def francis_head_pu(flow_pu, gate_flow_pu, speed_dev_pu, a12):
     """Net head that passes a flow through the gate (Equation 6).
 
@@ -46,7 +47,7 @@ def francis_head_pu(flow_pu, gate_flow_pu, speed_dev_pu, a12):
     return r * r
 
 
-@njit(cache=True)
+@compiled
 def francis_power_pu(head_pu, rated_head_power_pu, speed_dev_pu, ab22):
     """Mechanical power (Equation 7, with q x eta replaced by the rated-head power of q).
 
@@ -62,7 +63,7 @@ def francis_power_pu(head_pu, rated_head_power_pu, speed_dev_pu, ab22):
     return head_pu * rated_head_power_pu * (1.0 + ab22 * speed_dev_pu)
 
 
-@njit(cache=True)
+@compiled
 def ieee_power_pu(head_pu, flow_pu, no_load_flow_pu, turbine_gain_at, gate_pu, speed_dev_pu, damping):
     """Classical IEEE nonlinear turbine power (IEEE Working Group, 1992).
 
@@ -86,7 +87,7 @@ def ideal_turbine_tf(water_starting_time_s):
 # ---------------------------------------------------------------- characteristics
 
 
-@njit(cache=True)
+@compiled
 def ppoly_eval(breaks, coefs, x):
     """Evaluate a piecewise cubic (scipy ``PPoly`` layout) at a scalar, extrapolating the ends.
 

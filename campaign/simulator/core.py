@@ -14,12 +14,14 @@ import pandas as pd
 
 from ..errors import SimulationError
 from ..model.blocks import lag_gain
-from ..model.hydraulics import G_M_S2, head_loss_coefficient_pu, tank_filling_time_s
-from ..model.steady_state import OperatingState, state_at_power, state_at_stroke
-from ..model.turbine import Characteristics, characteristics_from_plan
+from ..model.extensions import POINTS, REGISTRY, Packing
+from ..model.generator import swing_constants
+from ..model.hydraulics import head_loss_coefficient_pu
+from ..model.steady_state import InitialConditions, OperatingState, initial_conditions
+from ..model.turbine import characteristics_from_plan
 from ..plan.schema import Plan, Test
 from . import disturbances as dist
-from .kernel import BAND_WIDTH, N_OUT, N_PARAMS, OUT, P, run_kernel
+from .kernel import BAND_WIDTH, LAYOUT, N_OUT, N_PARAMS, OUT, SLOTS, P, run_kernel
 
 
 def trace_frame(time_s, signals: dict) -> pd.DataFrame:
@@ -27,25 +29,6 @@ def trace_frame(time_s, signals: dict) -> pd.DataFrame:
     data = {"time_s": time_s}
     data.update({f"{k}_pu": v for k, v in signals.items()})
     return pd.DataFrame(data)
-
-
-@dataclass(frozen=True)
-class InitialConditions:
-    """Initial conditions of a test: as planned and as computed by the model."""
-
-    power_mw: float
-    power_pu: float
-    stroke_pu: float
-    stroke_pct_planned: float | None
-    gross_head_m: float
-    net_head_m: float
-    flow_m3s: float
-    head_pu: float
-    flow_pu: float
-
-    @property
-    def stroke_pct(self) -> float:
-        return 100.0 * self.stroke_pu
 
 
 @dataclass(frozen=True)
@@ -133,85 +116,37 @@ def _pss_bands(plan: Plan, dt: float):
     return bands, len(plan.pss.bands)
 
 
-def initial_conditions(
-    plan: Plan, test: Test, characteristics: Characteristics | None = None,
-    turbine_model: str | None = None,
-) -> tuple[InitialConditions, OperatingState]:
-    """The test's steady state before the disturbance.
-
-    From the power P0 and the gross head when P0 is given (the stroke follows; the plan's
-    stated stroke is kept beside it), from the stroke otherwise.
-
-    Raises
-    ------
-    SimulationError
-        If the operating point cannot be reached (names the test and the reachable range).
-    """
-    u = plan.unit
-    ch = characteristics or characteristics_from_plan(u)
-    model = turbine_model or plan.simulation.turbine_model
-    op = test.operating_point
-    gross_m = op.gross_head_m or u.gross_head_m
-    hg = gross_m / u.rated_net_head_m
-    phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
-    kwargs = {}
-    if model == "ieee":
-        qnl = ch.no_load_flow_pu()
-        kwargs = dict(
-            turbine_model="ieee",
-            no_load_flow_pu=qnl,
-            turbine_gain_at=float(ch.power_at_rated_head_pu(1.0)) / (1.0 - qnl),
-        )
-    srange = (plan.servo.position_min_pu, plan.servo.position_max_pu)
-    where = f"tests[#{test.number}].operating_point"
-    if op.power_mw is not None:
-        p_pu = op.power_mw / u.rated_turbine_power_mw
-        try:
-            st = state_at_power(ch, p_pu, hg, phi, stroke_range_pu=srange, **kwargs)
-        except ValueError as exc:
-            raise SimulationError(
-                f"{where}.power_mw: {op.power_mw:g} MW at {gross_m:g} m gross head cannot be "
-                f"reached: {exc} (1 pu = {u.rated_turbine_power_mw:g} MW)"
-            ) from None
-    else:
-        g = op.stroke_pct / 100.0
-        if not srange[0] <= g <= srange[1]:
-            raise SimulationError(
-                f"{where}.stroke_pct: {op.stroke_pct:g} % is outside the servomotor's "
-                f"positions {100 * srange[0]:g}-{100 * srange[1]:g} %"
-            )
-        st = state_at_stroke(ch, g, hg, phi, **kwargs)
-        if st.power_pu <= 0:
-            raise SimulationError(
-                f"{where}.stroke_pct: {op.stroke_pct:g} % gives no power at {gross_m:g} m "
-                f"gross head (below the no-load stroke)"
-            )
-    ic = InitialConditions(
-        power_mw=st.power_pu * u.rated_turbine_power_mw,
-        power_pu=st.power_pu,
-        stroke_pu=st.stroke_pu,
-        stroke_pct_planned=op.stroke_pct,
-        gross_head_m=gross_m,
-        net_head_m=st.head_pu * u.rated_net_head_m,
-        flow_m3s=st.flow_pu * u.rated_flow_m3s,
-        head_pu=st.head_pu,
-        flow_pu=st.flow_pu,
-    )
-    return ic, st
-
-
 @dataclass(frozen=True)
 class _Setup:
     p: np.ndarray
+    states: tuple  # (every extension's initial states, the offsets of each)
     bands: np.ndarray
     curves: tuple
     initial: InitialConditions
     state: OperatingState
 
 
+def _pack_extensions(plan: Plan, p: np.ndarray, k: Packing) -> tuple:
+    """Fill every extension's slots of ``p``; return its initial states and their offsets."""
+    order = sorted(range(len(REGISTRY)), key=lambda i: POINTS.index(REGISTRY[i].point))
+    states = [None] * len(REGISTRY)
+    for i in order:
+        ext = REGISTRY[i]
+        value = getattr(plan.extensions, ext.key)
+        values = tuple(float(v) for v in ext.pack(value, k))
+        first, end = LAYOUT[i]
+        if len(values) != end - first:
+            raise RuntimeError(f"extension {ext.key}: pack() gave {len(values)} values for "
+                               f"its {end - first} slots {ext.slots}")
+        p[first:end] = values
+        states[i] = np.asarray(ext.initial_state(dict(zip(ext.slots, values, strict=True)), k), dtype=float)
+    offsets = np.cumsum([0] + [s.size for s in states]).astype(np.int64)
+    return np.concatenate(states + [np.zeros(0)]), offsets
+
+
 def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Setup:
     """Pack a plan's test into the kernel's parameter arrays (all per unit)."""
-    u, gov_plan, sv, isl, ext = plan.unit, plan.governor, plan.servo, plan.island, plan.extensions
+    u, gov_plan, sv, isl = plan.unit, plan.governor, plan.servo, plan.island
     gov, feedback = _effective_governor(plan, test)
     del gov_plan
     dt = plan.simulation.step_s
@@ -219,7 +154,7 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
     ch = characteristics_from_plan(u)
     ic, st = initial_conditions(plan, test, ch, model)
 
-    p = np.zeros(N_PARAMS)
+    p = np.full(N_PARAMS, np.nan)  # every slot is filled below, or it is an error
     p[P.DT] = dt
     kind = test.disturbance.kind
     gate_control = kind == "gate_ramp" or (kind == "file" and test.disturbance.target == "gate")
@@ -248,37 +183,19 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
     p[P.GMIN] = sv.position_min_pu
     p[P.GMAX] = sv.position_max_pu
 
-    p[P.DEAD_STEPS] = ext.servo_dead_time_s / dt
-    p[P.BACKLASH] = ext.backlash_pu
-    p[P.A_PL] = lag_gain(dt, ext.power_transducer_lag_s)
-    p[P.A_FL] = lag_gain(dt, ext.frequency_transducer_lag_s)
-    if ext.tailwater_rise is not None:
-        p[P.TAIL_K] = ext.tailwater_rise.rise_m_per_m3s * u.rated_flow_m3s / u.rated_net_head_m
-        p[P.A_TAIL] = lag_gain(dt, ext.tailwater_rise.lag_s)
-
     tw = u.tw_s
     phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
-    if ext.surge_tank is not None:
-        stk = ext.surge_tank
-        tw_tun = u.rated_flow_m3s * stk.tunnel_length_m / (
-            G_M_S2 * u.rated_net_head_m * stk.tunnel_area_m2
-        )
-        phi_tun = stk.tunnel_head_loss_m / u.rated_net_head_m
-        if phi_tun > phi:
-            raise SimulationError(
-                "extensions.surge_tank.tunnel_head_loss_m: more than the unit's "
-                f"head_loss_at_rated_flow_m ({u.head_loss_at_rated_flow_m:g} m)"
-            )
-        p[P.SURGE] = 1.0
-        p[P.TW_TUN] = tw_tun
-        p[P.PHI_TUN] = phi_tun
-        p[P.CS] = tank_filling_time_s(stk.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s)
-        phi -= phi_tun
+    k = Packing(plan=plan, test=test, dt_s=dt, gross_head_pu=st.gross_head_pu,
+                stroke_pu=st.stroke_pu, flow_pu=st.flow_pu, head_pu=st.head_pu,
+                power_pu=st.power_pu, water_starting_time_s=tw, penstock_loss_pu=phi,
+                inlet_head_pu=st.gross_head_pu)
+    states = _pack_extensions(plan, p, k)
     p[P.TW] = tw
-    p[P.PHI] = phi
+    p[P.PHI] = k.penstock_loss_pu  # less what a surge tank's tunnel takes
     p[P.HG] = st.gross_head_pu
     p[P.A12] = u.a12
     p[P.AB22] = u.ab22
+    p[P.QNL] = p[P.AT] = 0.0
     if model == "ieee":
         qnl = ch.no_load_flow_pu()
         p[P.QNL] = qnl
@@ -287,21 +204,12 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
     p[P.Q0] = st.flow_pu
     p[P.H0] = st.head_pu
     p[P.P0] = st.power_pu
-    ewc = ext.elastic_water_column
-    if ewc is not None:
-        n = ewc.segments
-        p[P.ELASTIC] = 1.0
-        p[P.NSEG] = n
-        p[P.L_SEG] = tw / n
-        p[P.C_SEG] = ewc.wave_travel_time_s**2 / (tw * n)
-        p[P.PHI_SEG] = phi / n
 
-    h_turb = u.inertia_constant_s * u.rated_mva / u.rated_turbine_power_mw
-    p[P.H2] = 2.0 * h_turb
-    x_total = u.xq_pu + plan.grid.reactance_pu
-    p[P.KS] = (1.0 / x_total) * u.rated_mva / u.rated_turbine_power_mw
-    p[P.DG] = plan.grid.damping_pu
-    p[P.W0] = 2.0 * math.pi * u.rated_frequency_hz
+    swing = swing_constants(u, plan.grid)
+    p[P.H2] = swing.two_h_s
+    p[P.KS] = swing.synchronizing_pu_per_rad
+    p[P.DG] = swing.damping_pu
+    p[P.W0] = swing.w0_rad_s
     p[P.A_PE] = lag_gain(dt, plan.bench.pelec_filter_s)
     p[P.T_PM] = plan.bench.pmec_estimator_s
     p[P.A_PM] = lag_gain(dt, plan.bench.pmec_estimator_s)
@@ -312,6 +220,7 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
     p[P.FMAX] = isl.freq_dev_max_pu
 
     bands, nb = _pss_bands(plan, dt)
+    p[P.PSS] = p[P.NBANDS] = p[P.PSS_LIMIT] = p[P.KA] = p[P.A_EXC] = p[P.NP] = 0.0
     if test.pss:
         ps = plan.pss
         p[P.PSS] = 1.0
@@ -333,7 +242,13 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
         np.ascontiguousarray(v_breaks, dtype=float),
         np.ascontiguousarray(v_coefs, dtype=float),
     )
-    return _Setup(p, bands, curves, ic, st)
+    # the disturbance's slots are the simulation's (_disturbance)
+    p[P.DKIND] = p[P.START] = p[P.DF0] = p[P.DP0] = 0.0
+    unset = [SLOTS[i] for i in np.flatnonzero(np.isnan(p))]
+    if unset:
+        raise RuntimeError(f"campaign.simulator: slots {unset} of the packed parameters "
+                           "were not filled")
+    return _Setup(p, states, bands, curves, ic, st)
 
 
 # ----------------------------------------------------------------- inputs
@@ -413,7 +328,8 @@ def simulate(
         p[P.MODE] = 3
     out = np.empty((n_out, N_OUT))
     info = np.zeros(3)
-    run_kernel(p, setup.bands, *setup.curves, dpar, samples, n_steps, n_sub, out, info)
+    run_kernel(p, tuple(a.copy() for a in setup.states), setup.bands, setup.curves, dpar,
+               samples, n_steps, n_sub, out, info)
     if not np.all(np.isfinite(out)):
         bad = int(np.argmax(~np.all(np.isfinite(out), axis=1)))
         raise SimulationError(

@@ -1,70 +1,83 @@
-"""The simulator's time loop, compiled with numba.
+"""The simulator's time loop, generated from the extension registry and compiled with numba.
 
 One fixed-step loop over the whole unit: governor, servomotor chain, conduits, turbine,
-generator on the grid, bench island and PSS emulation. Parameters come packed in a float
-array indexed by the names of :class:`P`; the caller (``campaign.simulator.core``) fills it
-from the plan. Linear lags are advanced exactly over the step (``1 - exp(-dt/T)``), the water
-column with a linearly implicit Euler step, the rest with semi-implicit Euler.
+generator on the grid, bench island and PSS emulation. Linear lags are advanced exactly over
+the step (``1 - exp(-dt/T)``), the water column with a linearly implicit Euler step, the rest
+with semi-implicit Euler.
+
+The loop's source is :data:`TEMPLATE` with, at each named point of the loop
+(:data:`campaign.model.extensions.POINTS`), the calls of the registry's extensions that act
+there. The generated module is written once into the cache folder (named by a hash of every
+source it compiles, so that a changed extension compiles anew) and imported from there, and
+numba caches its machine code beside it; :func:`source` gives it.
+
+Parameters come packed in one float array: the baseline model's slots (:data:`BASE_SLOTS`,
+indexed by :class:`P`) and then each extension's slots in the registry's order
+(:data:`LAYOUT`); each extension's states come in one float array with the offsets of each.
 """
 
 from __future__ import annotations
 
-import numpy as np
-from numba import njit
+import hashlib
+import importlib.util
+import inspect
+import os
+import sys
+import tempfile
+from pathlib import Path
 
-from ..model.blocks import backlash, dead_band, delay_line, lag_step, rate_limit, saturation
-from ..model.turbine import ppoly_eval
-from .disturbances import disturbance_pu
+from ..model.extensions import REGISTRY
+from ..model.extensions.base import POINTS
 
 MIN_GATE_FLOW_PU = 1e-3
 
+BASE_SLOTS = (
+    # time and modes
+    "DT", "MODE", "EMULATION", "TURBINE",
+    # governor
+    "KP", "KI", "KD_OVER_TD", "A_TD", "R", "FB", "A_PT", "A_TF", "DB", "UMIN", "UMAX",
+    "REF0",
+    # servo
+    "KV", "A_TV", "VALVE_TABLE", "OPEN_RATE", "CLOSE_RATE", "GMIN", "GMAX",
+    # conduits and turbine
+    "TW", "PHI", "HG", "A12", "AB22", "AT", "QNL", "G0", "Q0", "H0", "P0",
+    # generator, grid, bench
+    "H2", "KS", "DG", "W0", "A_PE", "T_PM", "A_PM",
+    # island
+    "DL", "DPM", "FMIN", "FMAX",
+    # PSS and exciter
+    "PSS", "NBANDS", "PSS_LIMIT", "KA", "A_EXC", "NP",
+    # disturbance and controller panel
+    "DKIND", "START", "DF0", "DP0",
+)
+"""The baseline model's slots of the packed parameters, in order."""
 
-_NAMES = (
-        # time and modes
-        "DT", "MODE", "EMULATION", "TURBINE",
-        # governor
-        "KP", "KI", "KD_OVER_TD", "A_TD", "R", "FB", "A_PT", "A_TF", "DB", "UMIN", "UMAX",
-        "REF0",
-        # servo
-        "KV", "A_TV", "VALVE_TABLE", "OPEN_RATE", "CLOSE_RATE", "GMIN", "GMAX",
-        # extensions
-        "DEAD_STEPS", "BACKLASH", "A_PL", "A_FL", "TAIL_K", "A_TAIL",
-        # conduits and turbine
-        "TW", "PHI", "HG", "A12", "AB22", "AT", "QNL", "G0", "Q0", "H0", "P0",
-        "ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG",
-        "SURGE", "TW_TUN", "PHI_TUN", "CS",
-        # generator, grid, bench
-        "H2", "KS", "DG", "W0", "A_PE", "T_PM", "A_PM",
-        # island
-        "DL", "DPM", "FMIN", "FMAX",
-        # PSS and exciter
-        "PSS", "NBANDS", "PSS_LIMIT", "KA", "A_EXC", "NP",
-        # disturbance and controller panel
-        "DKIND", "START", "DF0", "DP0",
-    )
-# indices of the packed parameter array (module constants, so numba folds them)
-(
-    I_DT, I_MODE, I_EMULATION, I_TURBINE, I_KP, I_KI,
-    I_KD_OVER_TD, I_A_TD, I_R, I_FB, I_A_PT, I_A_TF,
-    I_DB, I_UMIN, I_UMAX, I_REF0, I_KV, I_A_TV,
-    I_VALVE_TABLE, I_OPEN_RATE, I_CLOSE_RATE, I_GMIN, I_GMAX, I_DEAD_STEPS,
-    I_BACKLASH, I_A_PL, I_A_FL, I_TAIL_K, I_A_TAIL, I_TW,
-    I_PHI, I_HG, I_A12, I_AB22, I_AT, I_QNL,
-    I_G0, I_Q0, I_H0, I_P0, I_ELASTIC, I_NSEG,
-    I_L_SEG, I_C_SEG, I_PHI_SEG, I_SURGE, I_TW_TUN, I_PHI_TUN,
-    I_CS, I_H2, I_KS, I_DG, I_W0, I_A_PE,
-    I_T_PM, I_A_PM, I_DL, I_DPM, I_FMIN, I_FMAX,
-    I_PSS, I_NBANDS, I_PSS_LIMIT, I_KA, I_A_EXC, I_NP,
-    I_DKIND, I_START, I_DF0, I_DP0,
-) = range(70)
-N_PARAMS = len(_NAMES)
+
+def _layout():
+    spans, at = [], len(BASE_SLOTS)
+    for ext in REGISTRY:
+        spans.append((at, at + len(ext.slots)))
+        at += len(ext.slots)
+    return tuple(spans)
+
+
+LAYOUT = _layout()
+"""Each registered extension's ``(first, end)`` slots in the packed parameters."""
+
+SLOTS = BASE_SLOTS + tuple(s for ext in REGISTRY for s in ext.slots)
+"""Every slot of the packed parameters, by name, in order."""
+N_PARAMS = len(SLOTS)
+
+if len(set(SLOTS)) != len(SLOTS):
+    _twice = sorted({s for s in SLOTS if SLOTS.count(s) > 1})
+    raise ImportError(f"campaign.model.extensions: slot names used twice: {_twice}")
 
 
 class P:
-    """Indices of the packed parameter array, by name (``p[P.KP]``)."""
+    """Indices of the packed parameter array, by name (``p[P.KP]``, ``p[P.BACKLASH]``)."""
 
 
-for _i, _n in enumerate(_NAMES):
+for _i, _n in enumerate(SLOTS):
     setattr(P, _n, _i)
 
 # PSS band layout in the band array: per band [A_W, K, R1, A1, R2, A2]
@@ -74,15 +87,17 @@ OUT = ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "Sim_pmec", "Sim_pe
        "head", "flow", "pss_dv", "pmec")
 N_OUT = len(OUT)
 
-
+TEMPLATE = '''
 @njit(cache=True)
-def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coefs,
-               dpar, samples, n_steps, n_sub, out, info):
+def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, info):
     """Integrate the unit over ``n_steps`` steps, writing every ``n_sub``-th state to ``out``.
 
-    ``info`` receives [disturbance stop time (s, NaN if none), lowest and highest frequency
-    deviation].
+    ``states`` is (every extension's states, the offsets of each); ``curves`` the turbine's
+    and the valve's piecewise polynomials (breaks, coefficients) x 3. ``info`` receives
+    [disturbance stop time (s, NaN if none), lowest and highest frequency deviation].
     """
+    q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coefs = curves
+    xs, xoff = states
     dt = p[I_DT]
     # 0 open loop (frequency injected), 1 gate control, 2 closed loop, 3 prescribed stroke
     mode = int(p[I_MODE])
@@ -107,12 +122,6 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
     close_rate = p[I_CLOSE_RATE]
     gmin = p[I_GMIN]
     gmax = p[I_GMAX]
-    dead_steps = p[I_DEAD_STEPS]
-    blw = p[I_BACKLASH]
-    a_pl = p[I_A_PL]
-    a_fl = p[I_A_FL]
-    tail_k = p[I_TAIL_K]
-    a_tail = p[I_A_TAIL]
     tw = p[I_TW]
     phi = p[I_PHI]
     hg = p[I_HG]
@@ -124,15 +133,6 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
     q0 = p[I_Q0]
     h0 = p[I_H0]
     p0 = p[I_P0]
-    elastic = p[I_ELASTIC] > 0.0
-    nseg = int(p[I_NSEG])
-    l_seg = p[I_L_SEG]
-    c_seg = p[I_C_SEG]
-    phi_seg = p[I_PHI_SEG]
-    surge = p[I_SURGE] > 0.0
-    tw_tun = p[I_TW_TUN]
-    phi_tun = p[I_PHI_TUN]
-    cs = p[I_CS]
     h2 = p[I_H2]
     ks = p[I_KS]
     dg = p[I_DG]
@@ -154,31 +154,23 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
     start = p[I_START]
     df0 = p[I_DF0]
     dp0 = p[I_DP0]
+    # each extension's parameters and states
+#@slices
+    # the conduit that replaces the rigid column, if any
+    conduit = -1
+#@conduit_choice
 
     # ---- states, from the steady state
     gate = g0
-    gate_h = g0  # gate seen by the water, after the backlash
+    gate_h = g0  # gate seen by the water
     valve = 0.0
     integ = g0  # the PID's integral holds the steady-state output
     xd = 0.0  # derivative filter state (error)
     ft = 0.0  # frequency transducer
-    ft2 = 0.0  # extra frequency lag
+    ft2 = 0.0  # frequency into the governor
     u_prev = g0
-    buf = np.full(int(dead_steps) + 3, g0)
-    widx = 0
     q = q0
     x_lin = 0.0
-    qn = np.full(max(nseg, 1), q0)
-    hn = np.empty(max(nseg, 1))
-    q_tun = q0
-    h_tank = hg - phi_tun * q0 * abs(q0)
-    if elastic:
-        # steady heads along the penstock: friction spread evenly
-        h_up = h_tank if surge else hg
-        for i in range(nseg):
-            h_up -= phi_seg * q0 * abs(q0)
-            hn[i] = h_up
-    tail = 0.0
     omega_r = 0.0
     omega_f = 0.0
     delta = 0.0
@@ -223,17 +215,13 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
             head = h0 + 2.0 * (x_lin - dgate)
             pm = p0 + 3.0 * x_lin - 2.0 * dgate
         else:
-            if elastic:
-                head = hn[nseg - 1]
-                q_t = qg_eff * np.sqrt(head if head > 0.0 else 0.0)
-            else:
+#@conduit_output
                 q_t = q
-                rr = q / qg_eff
-                head = rr * rr
+                head = francis_head_pu(q, qg, omega_t, a12)
             if turbine == 1:
-                pm = at * head * (q_t - qnl)
+                pm = ieee_power_pu(head, q_t, qnl, at, gate_h, omega_t, 0.0)
             else:
-                pm = head * ppoly_eval(pq_breaks, pq_coefs, q_t) * (1.0 + ab22 * omega_t)
+                pm = francis_power_pu(head, ppoly_eval(pq_breaks, pq_coefs, q_t), omega_t, ab22)
 
         # PSS and exciter (closed loop)
         dv = 0.0
@@ -319,9 +307,10 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
             integ += ki * err * dt
         xd = lag_step(xd, err, a_td)
         u_prev = u_sat
-        # frequency transducers
+        # frequency transducer, and the frequency into the governor
         ft = lag_step(ft, fg, a_tf)
-        ft2 = lag_step(ft2, ft, a_fl)
+        ft2 = ft
+#@governor_frequency ft2
 
         # servomotor chain
         if mode == 3:
@@ -329,54 +318,34 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
             gate = saturation(g0 + disturbance_pu(dkind, dpar, tau + dt, samples), gmin, gmax)
         else:
             u_servo = g0 + dval if mode == 1 else u_prev
-            u_servo = delay_line(buf, widx, u_servo, dead_steps)
-            widx += 1
-            if widx == buf.shape[0]:
-                widx = 0
+#@servo_command u_servo
             valve = lag_step(valve, kv * (u_servo - gate), a_tv)
             speed = ppoly_eval(v_breaks, v_coefs, valve) if valve_table else valve
             gate_new = rate_limit(gate + speed * dt, gate, open_rate, close_rate, dt)
             gate = saturation(gate_new, gmin, gmax)
-        if blw > 0.0:
-            gate_h = backlash(gate, gate_h, blw)
-        else:
-            gate_h = gate
+        gate_h = gate
+#@gate_to_water gate_h
 
-        # conduits
-        h_in = (h_tank if surge else hg) - tail
+        # conduits: the heads at the ends, the water column, then the levels
+        h_in = hg
+#@head h_in
         if turbine == 2:
             x_lin += (1.0 - np.exp(-dt / (0.5 * tw))) * ((gate_h - g0) - x_lin)
             q_in = q0 + x_lin
-        elif elastic:
-            for i in range(nseg):
-                hu = h_in if i == 0 else hn[i - 1]
-                qn[i] += dt / l_seg * (hu - hn[i] - phi_seg * qn[i] * abs(qn[i]))
-            for i in range(nseg - 1):
-                hn[i] += dt / c_seg * (qn[i] - qn[i + 1])
-            # turbine node, half a segment's storage, linearly implicit
-            hl = hn[nseg - 1] if hn[nseg - 1] > 1e-9 else 1e-9
-            sq = np.sqrt(hl)
-            fh = (qn[nseg - 1] - qg_eff * sq) / (0.5 * c_seg)
-            dfh = -qg_eff / (2.0 * sq * 0.5 * c_seg)
-            hn[nseg - 1] = hl + dt * fh / (1.0 - dt * dfh)
-            q_in = qn[0]
+#@conduit_advance
         else:
-            f_q = (h_in - head - phi * q * abs(q)) / tw
             df_q = -(2.0 * q / (qg_eff * qg_eff) + 2.0 * phi * abs(q)) / tw
-            q += dt * f_q / (1.0 - dt * df_q)
+            q += dt * rigid_column_dq_dt(h_in, head, q, tw, phi) / (1.0 - dt * df_q)
             q_in = q
-        if surge:
-            q_tun += dt / tw_tun * (hg - h_tank - phi_tun * q_tun * abs(q_tun))
-            h_tank += dt / cs * (q_tun - q_in)
-        if tail_k > 0.0:
-            tail = lag_step(tail, tail_k * (q_t - q0), a_tail)
+#@head_advance
 
         # generator on the grid, and the bench's power estimates
         if not (island_mode and mode == 2):
             omega_r += dt * (pm - pe - dg * omega_r) / h2
             delta += dt * w0 * omega_r
         omega_f = lag_step(omega_f, omega_r, a_pm)
-        pex = lag_step(pex, pe, a_pl)
+        pex = pe
+#@measured_power pex
         pel = lag_step(pel, pex, a_pe)
         pfb = lag_step(pfb, pex, a_pt)
 
@@ -402,3 +371,147 @@ def run_kernel(p, bands, q_breaks, q_coefs, pq_breaks, pq_coefs, v_breaks, v_coe
                 info[0] = (k + 1) * dt
     info[1] = fmin_seen
     info[2] = fmax_seen
+'''
+"""The loop, with ``#@point`` lines where the extensions' calls go (see :func:`source`)."""
+
+
+def _fn(i: int, role: str) -> str:
+    return f"x{i}_{role}"
+
+
+def source() -> str:
+    """The generated module's source: the template with every extension's calls."""
+    lines = [
+        "# Generated by campaign.simulator.kernel from campaign.model.extensions: do not edit.",
+        "import numpy as np",
+        "from numba import njit",
+        "",
+        "from campaign.model.blocks import dead_band, lag_step, rate_limit, saturation",
+        "from campaign.model.hydraulics import rigid_column_dq_dt",
+        "from campaign.model.turbine import (francis_head_pu, francis_power_pu, ieee_power_pu,",
+        "                                    ppoly_eval)",
+        "from campaign.simulator.disturbances import disturbance_pu",
+    ]
+    for i, ext in enumerate(REGISTRY):
+        module = inspect.getmodule(next(iter(ext.functions.values()))).__name__
+        for role, fn in ext.functions.items():
+            lines.append(f"from {module} import {fn.__name__} as {_fn(i, role)}")
+    lines.append("")
+    lines.append(f"MIN_GATE_FLOW_PU = {MIN_GATE_FLOW_PU!r}")
+    lines.append(f"BAND_WIDTH = {BAND_WIDTH}")
+    for i, name in enumerate(BASE_SLOTS):
+        lines.append(f"I_{name} = {i}")
+    at = {p: [i for i, e in enumerate(REGISTRY) if e.point == p] for p in POINTS}
+
+    def block(marker: str, indent: str) -> list[str]:
+        point, _, var = marker.partition(" ")
+        out = []
+        if point == "slices":
+            for i, (a, b) in enumerate(LAYOUT):
+                out.append(f"{indent}ep{i} = p[{a}:{b}]")
+                out.append(f"{indent}es{i} = xs[xoff[{i}]:xoff[{i + 1}]]")
+        elif point == "conduit_choice":
+            for i in reversed(at["conduit"]):
+                out.append(f"{indent}if {_fn(i, 'active')}(ep{i}):")
+                out.append(f"{indent}    conduit = {i}")
+        elif point == "conduit_output":
+            word = "if"
+            for i in at["conduit"]:
+                out.append(f"{indent}{word} conduit == {i}:")
+                out.append(f"{indent}    head, q_t = {_fn(i, 'output')}(ep{i}, es{i}, qg_eff)")
+                word = "elif"
+            out.append(f"{indent}else:" if at["conduit"] else f"{indent}if True:")
+        elif point == "conduit_advance":
+            for i in at["conduit"]:
+                out.append(f"{indent}elif conduit == {i}:")
+                out.append(f"{indent}    q_in = {_fn(i, 'advance')}(ep{i}, es{i}, dt, h_in, qg_eff)")
+        elif point == "head_advance":
+            for i in at["head"]:
+                out.append(f"{indent}{_fn(i, 'advance')}(ep{i}, es{i}, dt, q_in, q_t)")
+        else:
+            for i in at[point]:
+                out.append(f"{indent}{var} = {_fn(i, 'step')}(ep{i}, es{i}, dt, {var})")
+        return out
+
+    indents = {"conduit_output": 12, "conduit_advance": 8, "head_advance": 8, "slices": 4,
+               "conduit_choice": 4}
+    body = []
+    template = TEMPLATE.splitlines()
+    for n, line in enumerate(template):
+        if line.startswith("#@"):
+            marker = line[2:]
+            point = marker.split(" ")[0]
+            width = indents.get(point)
+            if width is None:  # as deep as the line before
+                prev = template[n - 1]
+                width = len(prev) - len(prev.lstrip())
+            body.extend(block(marker, " " * width))
+        else:
+            body.append(line)
+    return "\n".join(lines) + "\n\n" + "\n".join(body) + "\n"
+
+
+def _sources_hash(text: str) -> str:
+    """A hash of the generated source and of every module it compiles."""
+    h = hashlib.sha256(text.encode())
+    modules = {"campaign.model.blocks", "campaign.model.hydraulics", "campaign.model.turbine",
+               "campaign.simulator.disturbances"}
+    modules |= {inspect.getmodule(f).__name__ for e in REGISTRY for f in e.functions.values()}
+    for name in sorted(modules):
+        h.update(Path(sys.modules[name].__file__).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _folder() -> Path:
+    base = os.environ.get("NUMBA_CACHE_DIR") or tempfile.gettempdir()
+    return Path(base) / "campaign-loops"
+
+
+def _write(text: str, name: str) -> Path:
+    for folder in (_folder(), Path(tempfile.gettempdir()) / f"campaign-loops-{os.getuid()}"
+                   if hasattr(os, "getuid") else Path(tempfile.gettempdir()) / "campaign-loops"):
+        path = folder / f"{name}.py"
+        try:
+            if path.is_file() and path.read_text() == text:
+                return path
+            folder.mkdir(parents=True, exist_ok=True)
+            tmp = folder / f".{name}.{os.getpid()}.tmp"
+            tmp.write_text(text)
+            os.replace(tmp, path)
+            return path
+        except OSError:
+            continue
+    raise OSError(f"campaign.simulator: cannot write the compiled loop's source into "
+                  f"{_folder()} or the temporary folder")
+
+
+def _register():
+    from numba.extending import register_jitable
+
+    from ..model.jit import MARKED
+
+    for fn in MARKED:
+        if not getattr(fn, "_campaign_registered", False):
+            register_jitable(fn)
+            fn._campaign_registered = True
+
+
+def _load():
+    import campaign.model.blocks  # noqa: F401  (every marked function is defined)
+    import campaign.model.hydraulics  # noqa: F401
+    import campaign.model.turbine  # noqa: F401
+
+    _register()
+    text = source()
+    name = f"campaign_loop_{_sources_hash(text)}"
+    if name in sys.modules:
+        return sys.modules[name]
+    path = _write(text, name)
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+run_kernel = _load().run_kernel

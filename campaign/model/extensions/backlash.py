@@ -1,0 +1,40 @@
+"""Linkage backlash between the servomotor and the wicket gates (lost motion)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ..blocks import backlash
+from ..jit import compiled
+from .base import IGNORED, Extension
+
+WIDTH = 0  # slot: the backlash's total width [pu stroke]
+
+
+@compiled
+def step(q, s, dt, gate):
+    """The stroke the water sees; ``s[0]`` holds it from the step before."""
+    if q[WIDTH] > 0.0:
+        s[0] = backlash(gate, s[0], q[WIDTH])
+    else:
+        s[0] = gate
+    return s[0]
+
+
+EXTENSION = Extension(
+    key="backlash_pu",
+    annotation=float,
+    field=Field(0.0, ge=0, le=0.5,
+                description="Linkage backlash between servomotor and wicket gates [pu stroke]."),
+    slots=("BACKLASH",),
+    pack=lambda value, k: (value,),
+    point="gate_to_water",
+    functions={"step": step},
+    initial_state=lambda packed, k: np.array([k.stroke_pu]),
+    neutral=0.0,
+    on=0.01,
+    settings=lambda v, plan: [("Linkage backlash", f"{100 * v:g} % stroke")],
+    linear=IGNORED,
+    describe="lost motion between the servomotor and the gates: the gates move only when pushed",
+)

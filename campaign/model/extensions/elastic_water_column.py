@@ -1,0 +1,115 @@
+"""Elastic penstock: the pressure wave travels between the inlet and the turbine.
+
+The penstock is lumped into ``segments`` equal segments, each with the water's inertia
+(Tw / n) and the pipe's and water's compliance (Te^2 / (Tw n)); the flow of each segment is
+advanced with explicit Euler, the heads between segments with the new flows, and the turbine
+node (half a segment's storage) with a linearly implicit step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ..jit import compiled
+from .base import IGNORED, Extension, Section
+
+ON, NSEG, L_SEG, C_SEG, PHI_SEG = range(5)  # slots
+
+
+class ElasticWaterColumn(Section):
+    """Elastic penstock: the wave travels from the reservoir (or surge tank) to the turbine."""
+
+    wave_travel_time_s: float = Field(
+        ge=0.001, le=10, description="Wave travel time Te = L / a along the penstock [s]."
+    )
+    segments: int = Field(10, ge=2, le=64, description="Number of lumped segments.")
+
+
+def pack(value, k):
+    if value is None:
+        return (0.0, 0.0, 0.0, 0.0, 0.0)
+    n = value.segments
+    tw = k.water_starting_time_s
+    return (1.0, n, tw / n, value.wave_travel_time_s**2 / (tw * n), k.penstock_loss_pu / n)
+
+
+def initial_state(packed, k):
+    # [flows of the segments, heads at their ends]: the steady flow, friction spread evenly
+    n = max(int(packed["NSEG"]), 1)
+    q0 = k.flow_pu
+    s = np.empty(2 * n)
+    s[:n] = q0
+    if packed["ELASTIC"] > 0.0:
+        h_up = k.inlet_head_pu
+        for i in range(n):
+            h_up -= packed["PHI_SEG"] * q0 * abs(q0)
+            s[n + i] = h_up
+    return s
+
+
+@compiled
+def active(q):
+    return q[ON] > 0.0
+
+
+@compiled
+def output(q, s, qg):
+    """Head and flow at the turbine: the last node's head through the gate."""
+    n = int(q[NSEG])
+    head = s[2 * n - 1]
+    return head, qg * np.sqrt(head if head > 0.0 else 0.0)
+
+
+@compiled
+def advance(q, s, dt, h_in, qg):
+    """One step of the segments' flows and heads; the inlet flow after it."""
+    n = int(q[NSEG])
+    qn = s[:n]
+    hn = s[n:]
+    for i in range(n):
+        hu = h_in if i == 0 else hn[i - 1]
+        qn[i] += dt / q[L_SEG] * (hu - hn[i] - q[PHI_SEG] * qn[i] * abs(qn[i]))
+    for i in range(n - 1):
+        hn[i] += dt / q[C_SEG] * (qn[i] - qn[i + 1])
+    # turbine node, half a segment's storage, linearly implicit
+    hl = hn[n - 1] if hn[n - 1] > 1e-9 else 1e-9
+    sq = np.sqrt(hl)
+    fh = (qn[n - 1] - qg * sq) / (0.5 * q[C_SEG])
+    dfh = -qg / (2.0 * sq * 0.5 * q[C_SEG])
+    hn[n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+    return qn[0]
+
+
+def check(value, plan):
+    if value is None:
+        return None
+    step_s = plan.simulation.step_s
+    seg_s = value.wave_travel_time_s / value.segments
+    if seg_s < 5 * step_s:
+        return (
+            f"extensions.elastic_water_column.segments: {value.segments} segments of "
+            f"{seg_s:.4g} s travel time each are too fine for simulation.step_s "
+            f"{step_s:g} s; expected a segment's travel time of at least "
+            f"5 steps ({5 * step_s:g} s): fewer segments or a smaller step_s"
+        )
+    return None
+
+
+EXTENSION = Extension(
+    key="elastic_water_column",
+    annotation=ElasticWaterColumn | None,
+    field=Field(None),
+    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG"),
+    pack=pack,
+    point="conduit",
+    functions={"active": active, "output": output, "advance": advance},
+    initial_state=initial_state,
+    neutral=None,
+    on=ElasticWaterColumn(wave_travel_time_s=0.5, segments=10),
+    settings=lambda v, plan: [("Elastic water column", f"wave travel time {v.wave_travel_time_s:g}"
+                                                       f" s, {v.segments} segments")],
+    linear=IGNORED,
+    check=check,
+    describe="the penstock's elasticity: pressure waves of travel time Te",
+)

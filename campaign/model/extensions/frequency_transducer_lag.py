@@ -1,0 +1,44 @@
+"""An extra first-order lag of the frequency signal into the governor."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ..blocks import lag_gain, lag_step
+from ..jit import compiled
+from .base import Extension
+
+GAIN = 0  # slot: the lag's update gain over one step
+
+
+@compiled
+def step(q, s, dt, f):
+    """The frequency the governor sees; ``s[0]`` is the lag's state."""
+    s[0] = lag_step(s[0], f, q[GAIN])
+    return s[0]
+
+
+def _tf(value):
+    """1 / (1 + T s), or 1 without a lag."""
+    if value <= 0:
+        return np.array([1.0]), np.array([1.0])
+    return np.array([1.0]), np.array([value, 1.0])
+
+
+EXTENSION = Extension(
+    key="frequency_transducer_lag_s",
+    annotation=float,
+    field=Field(0.0, ge=0, le=60,
+                description="Extra first-order lag of the frequency signal into the governor [s]."),
+    slots=("A_FL",),
+    pack=lambda value, k: (lag_gain(k.dt_s, value),),
+    point="governor_frequency",
+    functions={"step": step},
+    initial_state=lambda packed, k: np.zeros(1),
+    neutral=0.0,
+    on=0.5,
+    settings=lambda v, plan: [("Frequency transducer, extra lag", f"{v:g} s")],
+    linear={"governor_frequency": _tf},
+    describe="a first-order lag of the frequency measurement into the governor",
+)

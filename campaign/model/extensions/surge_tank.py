@@ -1,0 +1,139 @@
+"""Surge tank between a headrace tunnel and the penstock: the mass oscillation."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from ...errors import SimulationError
+from ..hydraulics import G_M_S2, tank_filling_time_s
+from ..jit import compiled
+from .base import IGNORED, Extension, Section
+
+ON, TW_TUN, PHI_TUN, CS, HG = range(5)  # slots
+
+
+class SurgeTank(Section):
+    """Surge tank between a headrace tunnel and the penstock.
+
+    With a surge chamber, the unit's ``water_starting_time_s`` is the penstock's (from the
+    chamber to the turbine) and the chamber's level is the penstock's available head h_in.
+    The tunnel's head loss is a part of the unit's ``head_loss_at_rated_flow_m`` (the measured
+    gross-to-net loss), so the steady state is that of the plan without a tank.
+    """
+
+    # the physics is in the tunnel's water starting time and the tank's filling time, checked
+    # with the unit's rated flow and head (Plan); the dimensions only need to be positive
+    # (validation's surge-tank hypothesis writes a 1 m2 tunnel of the length its Tw needs)
+    tunnel_length_m: float = Field(gt=0, le=1e10, description="Headrace tunnel length [m].")
+    tunnel_area_m2: float = Field(gt=0, le=1e6, description="Headrace tunnel section [m2].")
+    tank_area_m2: float = Field(gt=0, le=1e9, description="Surge chamber section [m2].")
+    tunnel_head_loss_m: float = Field(
+        0.0, ge=0, le=2000,
+        description="Part of the head loss at rated flow that occurs in the tunnel [m].",
+    )
+
+
+def tunnel_water_starting_time_s(value, unit) -> float:
+    """The headrace tunnel's water starting time (Equation 1 at the unit's rated values) [s]."""
+    return unit.rated_flow_m3s * value.tunnel_length_m / (
+        G_M_S2 * unit.rated_net_head_m * value.tunnel_area_m2)
+
+
+def tunnel_length_m(tunnel_water_starting_time_s, unit, tunnel_area_m2=1.0) -> float:
+    """The tunnel length of a water starting time, for a tunnel section (the inverse)."""
+    return (tunnel_water_starting_time_s * G_M_S2 * unit.rated_net_head_m * tunnel_area_m2
+            / unit.rated_flow_m3s)
+
+
+def pack(value, k):
+    if value is None:
+        return (0.0, 0.0, 0.0, 0.0, k.gross_head_pu)
+    u = k.plan.unit
+    phi_tun = value.tunnel_head_loss_m / u.rated_net_head_m
+    if phi_tun > k.penstock_loss_pu:
+        raise SimulationError(
+            "extensions.surge_tank.tunnel_head_loss_m: more than the unit's "
+            f"head_loss_at_rated_flow_m ({u.head_loss_at_rated_flow_m:g} m)"
+        )
+    k.penstock_loss_pu -= phi_tun
+    q0 = k.flow_pu
+    k.inlet_head_pu = k.gross_head_pu - phi_tun * q0 * abs(q0)
+    return (1.0, tunnel_water_starting_time_s(value, u), phi_tun,
+            tank_filling_time_s(value.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s),
+            k.gross_head_pu)
+
+
+def initial_state(packed, k):
+    # [tunnel flow, tank level], steady: the tunnel carries the flow, the level is below the
+    # reservoir by the tunnel's loss
+    q0 = k.flow_pu
+    return np.array([q0, packed["HG_TUN"] - packed["PHI_TUN"] * q0 * abs(q0)])
+
+
+@compiled
+def step(q, s, dt, h):
+    """The tank's level is the penstock's inlet head."""
+    if q[ON] > 0.0:
+        return s[1]
+    return h
+
+
+@compiled
+def advance(q, s, dt, q_in, q_t):
+    if q[ON] > 0.0:
+        s[0] += dt / q[TW_TUN] * (q[HG] - s[1] - q[PHI_TUN] * s[0] * abs(s[0]))
+        s[1] += dt / q[CS] * (s[0] - q_in)
+
+
+def check(value, plan):
+    if value is None:
+        return None
+    u = plan.unit
+    if value.tunnel_head_loss_m > u.head_loss_at_rated_flow_m:
+        return (
+            f"extensions.surge_tank.tunnel_head_loss_m: {value.tunnel_head_loss_m:g} m is "
+            f"more than the unit's head_loss_at_rated_flow_m "
+            f"({u.head_loss_at_rated_flow_m:g} m); expected a part of it"
+        )
+    tw_tunnel = tunnel_water_starting_time_s(value, u)
+    if not 0.01 <= tw_tunnel <= 600:
+        return (
+            f"extensions.surge_tank.tunnel_length_m: the tunnel's {value.tunnel_length_m:g} "
+            f"m of {value.tunnel_area_m2:g} m2 give a water starting time of "
+            f"{tw_tunnel:.4g} s (Equation 1 at the unit's rated flow and head); expected "
+            "0.01 to 600 s"
+        )
+    filling_s = tank_filling_time_s(value.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s)
+    if not 1 <= filling_s <= 100_000:
+        return (
+            f"extensions.surge_tank.tank_area_m2: {value.tank_area_m2:g} m2 gives a "
+            f"filling time A Hr / Qr of {filling_s:.4g} s at the unit's rated flow and "
+            "head; expected 1 to 100000 s"
+        )
+    return None
+
+
+def _settings(v, plan):
+    u = plan.unit
+    return [("Surge tank", f"tunnel Tw {tunnel_water_starting_time_s(v, u):.3g} s, filling time "
+             f"{tank_filling_time_s(v.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s):.4g} s, "
+             f"tunnel loss {v.tunnel_head_loss_m:g} m")]
+
+
+EXTENSION = Extension(
+    key="surge_tank",
+    annotation=SurgeTank | None,
+    field=Field(None),
+    slots=("SURGE", "TW_TUN", "PHI_TUN", "CS", "HG_TUN"),
+    pack=pack,
+    point="head",
+    functions={"step": step, "advance": advance},
+    initial_state=initial_state,
+    neutral=None,
+    on=SurgeTank(tunnel_length_m=2000, tunnel_area_m2=50, tank_area_m2=300),
+    settings=_settings,
+    linear=IGNORED,
+    check=check,
+    describe="a headrace tunnel and a surge chamber upstream of the penstock (mass oscillation)",
+)
