@@ -27,7 +27,7 @@ What real recorders write and this module reads, with a note in the recording's 
   the time multiplier included;
 * text that is not UTF-8 (a cp1251 or GBK ``.cfg``): decoded in the encoding under which the
   plan's channel names are found, or the recording's ``encoding``
-  (:func:`~campaign.bench.recording.decode_text`);
+  (:func:`~campaign.bench.base.decode_text`);
 * one odd channel among many (multiplier ``a = 0``, two channels of one name, secondary
   values without a ratio): left out when the plan does not map it, an error when it does;
 * a sample-rate list padded with empty segments (the last sample number repeated), blank
@@ -49,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RecordingError
-from .recording import (
+from .base import (
     RawRecording,
     check_file,
     check_time,
@@ -139,7 +139,7 @@ def _is_float(text: str) -> bool:
 def analog_names(text: str) -> dict[str, str]:
     """How a cfg's text names its analog channels: name -> place and unit, in words.
 
-    What :func:`~campaign.bench.recording.decode_text` compares between encodings.
+    What :func:`~campaign.bench.base.decode_text` compares between encodings.
 
     Raises
     ------

@@ -15,7 +15,7 @@ is no unit row; the name stays whole.
 
 The text is UTF-8 (with or without a byte order mark), UTF-16 with one (a spreadsheet's
 "Unicode text"), the recording's ``encoding``, or the code page under which the plan's
-channel names are found in the header (:func:`~campaign.bench.recording.decode_text`). The
+channel names are found in the header (:func:`~campaign.bench.base.decode_text`). The
 time column is the recording's ``time_channel`` or the one column named like a time
 (``time``, ``t``, ``time_s``, ``Zeit [ms]``...); several such columns are ambiguous. A column
 name that appears twice is an error if the plan maps it, else left out with a note.
@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RecordingError
-from .recording import (
+from .base import (
     RawRecording,
     bom_encoding,
     check_time,
@@ -75,7 +75,7 @@ def _content_lines(text: str) -> list[tuple[int, str]]:
 def header_names(text: str) -> dict[str, str]:
     """How a CSV's text names its columns: name -> place and what is under it, in words.
 
-    What :func:`~campaign.bench.recording.decode_text` compares between encodings.
+    What :func:`~campaign.bench.base.decode_text` compares between encodings.
     """
     lines = [line for _, line in _content_lines(text)[: _MAX_UNIT_ROWS + 50]]
     if not lines:

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RecordingError
-from .recording import RawRecording, check_time, describe_content
+from .base import RawRecording, check_time, describe_content
 
 _TIME_VAR = re.compile(r"^(t|t_s|time|time_s|times|tout)$", re.IGNORECASE)
 _INDEXED = re.compile(r"^(\w+)\[(\d+)\]$")
