@@ -5,8 +5,9 @@ A reader (:mod:`~campaign.bench.csv`, :mod:`~campaign.bench.comtrade`,
 channels by their names and the units the file declares. The checks every format shares
 (the file, its kind, the time base, duplicated names) and the decoding of a text file whose
 encoding it does not say live here; each raises :class:`~campaign.errors.RecordingError` with
-one line naming the file. The readers import this module and no other of the package's;
-:mod:`~campaign.bench.recording` chooses among them.
+one line naming the file. The readers import this module (and their own helpers, such as
+:mod:`~campaign.bench.comtrade_cfg`), never the dispatcher :mod:`~campaign.bench.recording`
+that chooses among them.
 """
 
 from __future__ import annotations
