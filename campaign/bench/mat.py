@@ -19,6 +19,9 @@ which every mapped channel lies (see :func:`read_mat`); otherwise the error list
 candidates. Variables that cannot serve (strings, cells, objects, complex numbers, or v7.3
 datasets that cannot be read) are listed and ignored; a variable whose declared size is far
 beyond what the file can hold is refused before anything is allocated.
+
+The file is read here (:func:`load_variables`); the layouts are found among its variables in
+:mod:`~campaign.bench.mat_layouts`.
 """
 
 from __future__ import annotations
@@ -26,7 +29,6 @@ from __future__ import annotations
 import faulthandler
 import math
 import os
-import re
 import signal
 import time
 import warnings
@@ -37,10 +39,7 @@ import numpy as np
 
 from ..errors import RecordingError
 from .base import RawRecording, check_time, describe_content
-
-_TIME_VAR = re.compile(r"^(t|t_s|time|time_s|times|tout)$", re.IGNORECASE)
-_INDEXED = re.compile(r"^(\w+)\[(\d+)\]$")
-
+from .mat_layouts import Unreadable, check_mapped, describe, time_axis
 
 # ----------------------------------------------------------------- loading
 
@@ -55,13 +54,6 @@ _NUMERIC_CLASSES = {"double", "single", "logical", "int8", "uint8", "int16", "ui
                     "uint32", "int64", "uint64"}
 _CLASS_BYTES = {"double": 8, "int64": 8, "uint64": 8, "single": 4, "int32": 4, "uint32": 4,
                 "int16": 2, "uint16": 2, "char": 2, "int8": 1, "uint8": 1, "logical": 1}
-
-
-class _Unreadable:
-    """A variable the file holds but that cannot be read (listed, never used)."""
-
-    def __init__(self, why: str):
-        self.why = why
 
 
 def _size_limit(path: Path) -> int:
@@ -91,9 +83,9 @@ def _load_v73(path: Path) -> dict:
         if attrs.get("MATLAB_empty", 0):
             return "" if cls == "char" else np.zeros(0)
         if "MATLAB_object_decode" in attrs or cls not in _NUMERIC_CLASSES | {"char", "cell"}:
-            return _Unreadable(f"MATLAB class {cls}")  # string, table, timeseries objects...
+            return Unreadable(f"MATLAB class {cls}")  # string, table, timeseries objects...
         if obj.dtype.kind not in "biufO" and h5py.check_dtype(ref=obj.dtype) is None:
-            return _Unreadable(f"HDF5 type {obj.dtype}")  # complex numbers, compounds
+            return Unreadable(f"HDF5 type {obj.dtype}")  # complex numbers, compounds
         err = _too_big(path, name, obj.shape, obj.dtype.itemsize)
         if err is not None:
             raise err
@@ -105,7 +97,7 @@ def _load_v73(path: Path) -> dict:
             return "".join(chr(c) for c in np.asarray(data).T.flatten())
         arr = np.asarray(data)
         if arr.dtype.kind not in "biuf":
-            return _Unreadable(f"HDF5 type {arr.dtype}")
+            return Unreadable(f"HDF5 type {arr.dtype}")
         return np.squeeze(arr.T) if arr.ndim else arr
 
     out = {}
@@ -118,7 +110,7 @@ def _load_v73(path: Path) -> dict:
             except RecordingError:
                 raise
             except Exception as err:  # a broken reference, an unknown filter...
-                out[k] = _Unreadable(f"{type(err).__name__}: {err}")
+                out[k] = Unreadable(f"{type(err).__name__}: {err}")
     return out
 
 
@@ -226,216 +218,7 @@ def _warned(caught) -> list[str]:
     return list(dict.fromkeys(f"the reader warns: {w.message}" for w in caught))
 
 
-# ----------------------------------------------------------------- layouts
-
-
-def _array(v, lists: bool = False) -> np.ndarray | None:
-    """``v`` if it is an array (with ``lists``, a list of equal arrays too), else None."""
-    if isinstance(v, np.ndarray):
-        return v
-    if lists and isinstance(v, (list, tuple)):
-        try:
-            return np.asarray(v)
-        except (ValueError, TypeError):  # a list of arrays of several shapes
-            return None
-    return None
-
-
-def _numeric(v, lists: bool = False) -> np.ndarray | None:
-    """A numeric, non-empty array as floats, or None (a variable that is a cell: None)."""
-    a = _array(v, lists)
-    if a is not None and a.dtype.kind in "biuf" and a.size > 0:
-        return a.astype(float)
-    return None
-
-
-def _vector(v) -> np.ndarray | None:
-    a = _numeric(v)
-    return a if a is not None and a.ndim == 1 else None
-
-
-def _increasing(v: np.ndarray) -> bool:
-    with np.errstate(invalid="ignore"):  # inf - inf
-        return v.size >= 2 and bool(np.all(np.diff(v) > 0))
-
-
-def _describe(v) -> str:
-    """A variable's kind and shape for the messages (``'301'``, ``'3x301'``, ``'struct'``)."""
-    if isinstance(v, dict):
-        return "struct"
-    if isinstance(v, str):
-        return "char"
-    if isinstance(v, _Unreadable):
-        return f"unreadable: {v.why}"
-    if isinstance(v, np.ndarray):
-        shape = "x".join(map(str, v.shape))
-        kinds = {"O": "cell", "c": "complex", "U": "char", "S": "char", "V": "record"}
-        if v.dtype.kind not in "biuf":
-            what = type(v).__name__ if type(v) is not np.ndarray else kinds.get(v.dtype.kind, "")
-            return f"{what or v.dtype} {shape}".strip()
-        return shape or "scalar"
-    if isinstance(v, list):
-        return f"cell of {len(v)}"
-    if isinstance(v, (int, float)):
-        return "scalar"
-    return type(v).__name__
-
-
-def _struct_signals(v) -> list[dict] | None:
-    """The signals of a Simulink 'structure with time', or None."""
-    if not isinstance(v, dict) or "signals" not in v or "time" not in v:
-        return None
-    sig = v["signals"]
-    if isinstance(sig, dict):
-        lists = [x for x in sig.values() if isinstance(x, list)]
-        if lists and len(lists) == len(sig) and len({len(x) for x in lists}) == 1:
-            sig = [dict(zip(sig, vals, strict=True)) for vals in zip(*sig.values(), strict=True)]
-        else:
-            sig = [sig]
-    elif isinstance(sig, np.ndarray) and sig.dtype == object:
-        sig = list(sig.flat)
-    if not isinstance(sig, list) or not all(isinstance(s, dict) and "values" in s for s in sig):
-        return None
-    return sig
-
-
-def _struct_time(v) -> np.ndarray | None:
-    if _struct_signals(v) is None:
-        return None
-    a = _numeric(v["time"], lists=True)
-    return a if a is not None and a.ndim == 1 else None
-
-
-def _struct_channels(name: str, v: dict, n: int) -> dict[str, np.ndarray]:
-    out: dict[str, np.ndarray] = {}
-    signals = _struct_signals(v)
-    for k, s in enumerate(signals):
-        values = _numeric(s["values"], lists=True)  # a v7.3 struct array's field: a list
-        if values is None:
-            continue
-        label = s.get("label", "")
-        label = label if isinstance(label, str) and label.strip() else name
-        if len(signals) > 1 and label == name:
-            label = f"{name}.signals({k + 1})"
-        if values.ndim == 1:
-            if values.size == n:
-                out[label] = values
-        elif values.ndim == 2 and values.shape[0] == n:
-            for j in range(values.shape[1]):
-                out[f"{label}[{j + 1}]"] = values[:, j]
-    return out
-
-
-def _vectors(variables: dict, tname: str | None, time_s: np.ndarray) -> tuple[dict, list[str]]:
-    """The channels on ``time_s``: vectors of its length, sides of 2-D arrays, structures."""
-    n = time_s.size
-    channels: dict[str, np.ndarray] = {}
-    ignored = []
-    for name, v in variables.items():
-        if name == tname:
-            continue
-        arr = _numeric(v)
-        if arr is not None and arr.ndim == 1 and arr.size == n:
-            channels[name] = arr
-        elif arr is not None and arr.ndim == 2 and n in arr.shape:
-            cols = arr if arr.shape[0] == n else arr.T
-            for j in range(cols.shape[1]):
-                channels[f"{name}[{j + 1}]"] = cols[:, j]
-        elif _struct_time(v) is not None and _increasing(_struct_time(v)):
-            st = _struct_time(v)
-            same = st.size == n and np.array_equal(st, time_s)
-            for key, values in _struct_channels(name, v, st.size).items():
-                channels[key] = values if same else np.interp(time_s, st, values)
-        else:
-            ignored.append(name)
-    return channels, ignored
-
-
-def _matrix_rows(v: np.ndarray, index: int, both: bool = True) -> list[np.ndarray]:
-    """The matrix as rows of signals, with time in row ``index`` (0-based) increasing.
-
-    Time along the longer side first (RT-LAB's row of time in a wide matrix, a column in a
-    tall one); with ``both``, along the shorter side too. A square matrix has both sides.
-    """
-    if v.ndim != 2 or min(v.shape) < 2:
-        return []
-    longer, shorter = (v, v.T) if v.shape[0] <= v.shape[1] else (v.T, v)
-    sides = [longer, shorter] if both or v.shape[0] == v.shape[1] else [longer]
-    return [m for m in sides if index < m.shape[0] and _increasing(m[index])]
-
-
-class _Layout:
-    """A time axis and the channels on it."""
-
-    def __init__(self, label: str, time_s: np.ndarray, channels: dict, how: str,
-                 ignored: list[str] | None = None):
-        self.label, self.time_s, self.channels, self.how = label, time_s, channels, how
-        self.ignored = ignored or []
-
-
-def _on_vector(variables: dict, name: str, how: str) -> _Layout:
-    time_s = _vector(variables[name])
-    channels, ignored = _vectors(variables, name, time_s)
-    return _Layout(name, time_s, channels, how, ignored)
-
-
-def _on_struct(variables: dict, name: str, how: str) -> _Layout:
-    time_s = _struct_time(variables[name])
-    channels = _struct_channels(name, variables[name], time_s.size)
-    rest, ignored = _vectors({k: v for k, v in variables.items() if k != name}, None, time_s)
-    channels.update(rest)
-    return _Layout(f"{name}.time", time_s, channels, how, ignored)
-
-
-def _on_matrix(name: str, rows: np.ndarray, index: int, how: str) -> _Layout:
-    channels = {f"{name}[{i + 1}]": rows[i].copy() for i in range(rows.shape[0]) if i != index}
-    return _Layout(f"{name}[{index + 1}]", rows[index].copy(), channels, how)
-
-
-def _candidates(variables: dict) -> list[_Layout]:
-    """Every time axis a MAT-file could have without a name: each increasing vector, and
-    the first row (along the longer side) of each matrix when it increases."""
-    out = []
-    for name, v in variables.items():
-        arr = _numeric(v)
-        if arr is None:
-            continue
-        if arr.ndim == 1 and _increasing(arr):
-            out.append(_on_vector(variables, name, "guessed"))
-        sides = _matrix_rows(arr, 0, both=False) if arr.ndim == 2 else []
-        for rows in sides:
-            lay = _on_matrix(name, rows, 0, "guessed")
-            if len(sides) > 1:  # a square matrix whose first row and first column increase
-                lay.label += " (row)" if rows is arr else " (column)"
-            out.append(lay)
-    return out
-
-
-def _fits(layout: _Layout, want: list[str]) -> bool:
-    return bool(layout.channels) and all(w in layout.channels for w in want)
-
-
-def _one(path: Path, layouts: list[_Layout], want: list[str], what: str, listing: str) -> _Layout:
-    """The one layout that fits the mapped channels, or an error that lists them all.
-
-    ``what`` names the candidates (``'several time vectors (t, time)'``).
-    """
-    fit = [lay for lay in layouts if _fits(lay, want)]
-    if len(fit) == 1:
-        return fit[0]
-    on = (f"the mapped channel{'s' if len(want) > 1 else ''} {', '.join(map(repr, want))} on it"
-          if want else "a signal of its length")
-    if not fit:
-        shown = ", ".join(f"{lay.label} ({lay.time_s.size} samples)" for lay in layouts)
-        raise RecordingError(
-            f"{path}: {what}: {shown}, but none has {on}; give the recording's time_channel; "
-            f"variables: {listing}"
-        )
-    shown = ", ".join(f"{lay.label} ({lay.time_s.size} samples)" for lay in fit)
-    raise RecordingError(
-        f"{path}: {what}: {shown}, and each has {on}: cannot tell which is the time; give the "
-        f"recording's time_channel"
-    )
+# ----------------------------------------------------------------- the reader
 
 
 def read_mat(
@@ -452,33 +235,9 @@ def read_mat(
     variables, version, warned = load_variables(path)
     if not variables:
         raise RecordingError(f"{path}: the MAT-file holds no variables")
-    listing = ", ".join(f"{k} ({_describe(v)})" for k, v in variables.items())
+    listing = ", ".join(f"{k} ({describe(v)})" for k, v in variables.items())
     want = list(wanted or [])
-    if time_channel is not None:
-        layout = _named_time(path, variables, time_channel, listing)
-    else:
-        named = [k for k, v in variables.items() if _TIME_VAR.match(k) and _vector(v) is not None]
-        structs = [k for k, v in variables.items() if _struct_time(v) is not None]
-        if len(named) == 1:
-            layout = _on_vector(variables, named[0], "by its name")
-        elif len(named) > 1:
-            layout = _one(path, [_on_vector(variables, k, "by its name") for k in named], want,
-                          f"several time vectors ({', '.join(named)})", listing)
-            layout.how = "by its name, the only one that fits the mapped channels"
-        elif structs:
-            layout = _on_struct(variables, structs[0], "a Simulink structure's time")
-        else:
-            cands = _candidates(variables)
-            if not cands:
-                raise RecordingError(
-                    f"{path}: no time vector, Simulink structure with time or matrix with a "
-                    f"time row (no variable is named like a time, none increases); give the "
-                    f"recording's time_channel; variables: {listing}"
-                )
-            layout = _one(path, cands, want, "no variable is named like a time; the increasing "
-                          "vectors and matrix rows", listing)
-            layout.how = ("no variable is named like a time: the only increasing vector or "
-                          "matrix row" + (" that fits the mapped channels" if want else ""))
+    layout = time_axis(path, variables, time_channel, want, listing)
     time_s, channels, tlabel = layout.time_s, layout.channels, layout.label
     check_time(path, time_s, f"time {tlabel!r}")
     if not channels:
@@ -486,43 +245,10 @@ def read_mat(
             f"{path}: no signal of the time's length ({time_s.size}) besides {tlabel!r}; "
             f"variables: {listing}"
         )
-    for w in want:
-        if w not in channels:
-            base = _INDEXED.match(w).group(1) if _INDEXED.match(w) else w
-            if base in variables and _numeric(variables[base]) is not None:
-                raise RecordingError(
-                    f"{path}: channel {w!r} is not on the time {tlabel!r} ({time_s.size} "
-                    f"samples): {base!r} is {_describe(variables[base])}; give the recording's "
-                    f"time_channel"
-                )
+    check_mapped(path, variables, layout, want)
     notes = [f"MAT v{version}: time {tlabel!r} ({layout.how}), {len(channels)} channels"
              + (f" (ignored: {', '.join(layout.ignored)})" if layout.ignored else ""), *warned]
     return RawRecording(
         path=path, format="mat", time_s=time_s, channels=channels,
         units=dict.fromkeys(channels), trigger_time_s=None, notes=notes,
     )
-
-
-def _named_time(path: Path, variables: dict, time_channel: str, listing: str) -> _Layout:
-    """The layout of the recording's ``time_channel``: a vector, ``var[k]``, ``struct.time``."""
-    how = "the recording's time_channel"
-    m = _INDEXED.match(time_channel)
-    if m and _numeric(variables.get(m.group(1))) is not None:
-        name, index = m.group(1), int(m.group(2)) - 1
-        matrix = _numeric(variables[name])
-        rows = _matrix_rows(matrix, index) if index >= 0 else []
-        square = matrix.ndim == 2 and matrix.shape[0] == matrix.shape[1]
-        if not rows or (square and len(rows) > 1):
-            raise RecordingError(
-                f"{path}: {time_channel} is not "
-                + (f"an increasing time row or column of the {_describe(matrix)} matrix {name!r}"
-                   if not rows else f"one time axis: both row and column {index + 1} of the "
-                   f"square matrix {name!r} increase")
-            )
-        return _on_matrix(name, rows[0], index, how)
-    head = time_channel.split(".")[0]
-    if "." in time_channel and _struct_time(variables.get(head)) is not None:
-        return _on_struct(variables, head, how)
-    if time_channel in variables and _vector(variables[time_channel]) is not None:
-        return _on_vector(variables, time_channel, how)
-    raise RecordingError(f"{path}: time channel {time_channel!r} not found; variables: {listing}")
