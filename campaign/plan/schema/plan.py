@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from ...model.hydraulics import G_M_S2, tank_filling_time_s
 from .base import _Model
 from .equipment import Bench, Governor, Grid, Island, Pss, Servo, Simulation
-from .extensions import Extensions
+from .extensions import Extensions, check_extensions
 from .tests import SteadyState, Test
 from .unit import CampaignInfo, Unit
 
@@ -84,48 +83,9 @@ class Plan(_Model):
             head_problem = u.check_gross_head(self.steady_state.gross_head_m)
             if head_problem:
                 raise ValueError(f"steady_state.gross_head_m: {head_problem}")
-        ewc = self.extensions.elastic_water_column
-        if ewc is not None:
-            seg_s = ewc.wave_travel_time_s / ewc.segments
-            if seg_s < 5 * sim.step_s:
-                raise ValueError(
-                    f"extensions.elastic_water_column.segments: {ewc.segments} segments of "
-                    f"{seg_s:.4g} s travel time each are too fine for simulation.step_s "
-                    f"{sim.step_s:g} s; expected a segment's travel time of at least "
-                    f"5 steps ({5 * sim.step_s:g} s): fewer segments or a smaller step_s"
-                )
-        tank = self.extensions.surge_tank
-        if tank is not None:
-            if tank.tunnel_head_loss_m > u.head_loss_at_rated_flow_m:
-                raise ValueError(
-                    f"extensions.surge_tank.tunnel_head_loss_m: {tank.tunnel_head_loss_m:g} m is "
-                    f"more than the unit's head_loss_at_rated_flow_m "
-                    f"({u.head_loss_at_rated_flow_m:g} m); expected a part of it"
-                )
-            tw_tunnel = u.rated_flow_m3s * tank.tunnel_length_m / (
-                G_M_S2 * u.rated_net_head_m * tank.tunnel_area_m2)
-            if not 0.01 <= tw_tunnel <= 600:
-                raise ValueError(
-                    f"extensions.surge_tank.tunnel_length_m: the tunnel's {tank.tunnel_length_m:g} "
-                    f"m of {tank.tunnel_area_m2:g} m2 give a water starting time of "
-                    f"{tw_tunnel:.4g} s (Equation 1 at the unit's rated flow and head); expected "
-                    "0.01 to 600 s"
-                )
-            filling_s = tank_filling_time_s(tank.tank_area_m2, u.rated_net_head_m,
-                                            u.rated_flow_m3s)
-            if not 1 <= filling_s <= 100_000:
-                raise ValueError(
-                    f"extensions.surge_tank.tank_area_m2: {tank.tank_area_m2:g} m2 gives a "
-                    f"filling time A Hr / Qr of {filling_s:.4g} s at the unit's rated flow and "
-                    "head; expected 1 to 100000 s"
-                )
-        tail = self.extensions.tailwater_rise
-        if tail is not None and tail.rise_m_per_m3s * u.rated_flow_m3s > 0.5 * u.rated_net_head_m:
-            raise ValueError(
-                f"extensions.tailwater_rise.rise_m_per_m3s: {tail.rise_m_per_m3s:g} m per m3/s "
-                f"raises the tailwater by {tail.rise_m_per_m3s * u.rated_flow_m3s:.4g} m at rated "
-                f"flow; expected at most half the rated net head ({0.5 * u.rated_net_head_m:g} m)"
-            )
+        problem = check_extensions(self)
+        if problem:
+            raise ValueError(problem)
         return self
 
     def test(self, number: int) -> Test:

@@ -132,6 +132,21 @@ def _shown(found: list[list[str]]) -> str:
     return "; ".join(" -> ".join(c) for c in found)
 
 
+def test_no_module_of_campaign_imports_a_module_that_imports_it_back():
+    found = cycles("campaign", import_graph())
+    assert not found, _shown(found)
+
+
+def test_the_plan_loads_without_numba_or_scipy():
+    import subprocess
+    import sys
+
+    code = ("import sys, campaign.plan; "
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'numba', 'scipy', 'matplotlib'}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
 def test_the_bench_modules_import_one_way():
     graph = import_graph()
     assert "campaign.bench.recording" in graph and "campaign.errors" in graph
