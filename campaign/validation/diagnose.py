@@ -131,13 +131,14 @@ def diagnose(
     bic = _bic(cost, n_eff, 0)
     k_total = 0
     remaining = list(library)
+    by_name = {h.name: h for h in library}
     workers = workers or min(os.cpu_count() or 1, 4)
     pool = _pool(workers) if workers > 1 else None
     try:
         for rnd in range(1, max_causes + 1):
             if not remaining or cost <= NOISE_RATIO_ADEQUATE * floor:
                 break  # nothing left that the noise does not explain
-            jobs = [(ds, current, h.name, rnd, cost, bic, k_total, n_eff, floor) for h in remaining]
+            jobs = [(ds, current, h, rnd, cost, bic, k_total, n_eff, floor) for h in remaining]
             round_trials = []
             stage = f"Diagnosis round {rnd}: hypotheses"
             progress(stage, 0, len(jobs))
@@ -151,7 +152,7 @@ def diagnose(
             if not keep:
                 break
             best = min(keep, key=lambda t: t.bic)
-            h = hyp.BY_NAME[best.name]
+            h = by_name[best.name]
             selected[best.name] = best.values
             uncertainty[best.name] = best.uncertainty
             k_total += len(h.parameters)
@@ -161,12 +162,12 @@ def diagnose(
                 # fitted without the second and took some of its effect
                 progress(f"Diagnosis round {rnd}: causes refitted together", 0, None,
                          ", ".join(selected))
-                selected, joint_unc, cost = _refit(ds, plan, selected)
+                selected, joint_unc, cost = _refit(ds, plan, selected, by_name)
                 for name, unc in joint_unc.items():
                     uncertainty[name] = {k: max(v, uncertainty[name].get(k, 0.0))
                                          if np.isfinite(v) else v for k, v in unc.items()}
                 bic = _bic(cost, n_eff, k_total)
-            current = hyp.apply_all(plan, selected)
+            current = hyp.apply_all(plan, selected, library)
             remaining = [r for r in remaining if r.name != best.name]
     finally:
         if pool is not None:
@@ -176,7 +177,7 @@ def diagnose(
         progress("Diagnosis: uncertainty", 0, None, ", ".join(selected))
         # what the replay's own conditions leave uncertain: the alignment (half a sample)
         # and the initial power (the transducer's accuracy): refit under each
-        for name, sys in _systematic(ds, plan, selected, traces).items():
+        for name, sys in _systematic(ds, plan, selected, traces, by_name).items():
             for k, v in sys.items():
                 u = uncertainty[name].get(k)
                 if u is not None and np.isfinite(u):
@@ -196,15 +197,15 @@ def diagnose(
                      floor, current, warnings)
 
 
-def _refit(ds, plan, selected: dict) -> tuple[dict, dict, float]:
+def _refit(ds, plan, selected: dict, by_name: dict) -> tuple[dict, dict, float]:
     """Fit the parameters of every selected cause together, from their values."""
-    keys = [(name, p) for name in selected for p in hyp.BY_NAME[name].parameters]
+    keys = [(name, p) for name in selected for p in by_name[name].parameters]
     labels = [f"{name}.{p.name}" for name, p in keys]
 
     def build(values):
         fitted = {name: {p.name: values[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
                   for name in selected}
-        return hyp.apply_all(plan, fitted)
+        return hyp.apply_all(plan, fitted, by_name.values())
 
     fit = fit_parameters(ds, build, labels, [p.lower for _, p in keys], [p.upper for _, p in keys],
                          [selected[name][p.name] for name, p in keys], max_iterations=10)
@@ -219,7 +220,7 @@ POWER_ACCURACY_PU = 0.002
 """Accuracy of the measured initial power, which sets the replay's operating point [pu]."""
 
 
-def _systematic(ds, plan, selected: dict, traces: dict) -> dict:
+def _systematic(ds, plan, selected: dict, traces: dict, by_name: dict) -> dict:
     """Parameter changes when the alignment moves by half a sample and the initial power
     by the transducer's accuracy (added in quadrature to the fit's uncertainty)."""
     from dataclasses import dataclass as _dc
@@ -240,7 +241,7 @@ def _systematic(ds, plan, selected: dict, traces: dict) -> dict:
     out = {name: {k: 0.0 for k in values} for name, values in selected.items()}
     for variant in (shifted, offset):
         try:
-            values, _, _ = _refit(Dataset.build(plan, variant, ds.tests), plan, selected)
+            values, _, _ = _refit(Dataset.build(plan, variant, ds.tests), plan, selected, by_name)
         except Exception:  # a variant that cannot be simulated adds nothing
             continue
         for name, vals in values.items():
@@ -258,8 +259,8 @@ def _pool(workers: int):
 
 
 def _try_job(args) -> Trial:
-    ds, current, name, rnd, cost, bic, k_total, n_eff, floor = args
-    return _try(ds, current, hyp.BY_NAME[name], rnd, cost, bic, k_total, n_eff, floor)
+    ds, current, h, rnd, cost, bic, k_total, n_eff, floor = args
+    return _try(ds, current, h, rnd, cost, bic, k_total, n_eff, floor)
 
 
 def _try(ds, current, h, rnd, cost, bic, k_total, n_eff, floor) -> Trial:

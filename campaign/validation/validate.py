@@ -53,44 +53,6 @@ def read_run(run_dir: Path) -> tuple[Plan, dict, dict]:
                                     for e in run.manifest["tests"]}
 
 
-CALIBRATED = (
-    # (parameter, plan path, lower, upper, the test that identifies it)
-    ("water_starting_time_s", ("unit", "water_starting_time_s"), 0.2, 6.0,
-     "a gate-control ramp or any fast gate movement"),
-    ("opening_rate_pu_per_s", ("servo", "opening_rate_pu_per_s"), 0.005, 1.0,
-     "a large negative frequency step"),
-    ("closing_rate_pu_per_s", ("servo", "closing_rate_pu_per_s"), 0.005, 1.0,
-     "a large positive frequency step"),
-    ("valve_time_constant_s", ("servo", "valve_time_constant_s"), 0.0, 1.0,
-     "the frequency sweep above 1 Hz"),
-    ("a12", ("unit", "a12"), -1.0, 1.0,
-     "an off-line island test or a test with the unit's speed varying (on the bench the "
-     "unit's speed is the grid's)"),
-    ("ab22", ("unit", "ab22"), -1.0, 1.0,
-     "an off-line island test or a test with the unit's speed varying (on the bench the "
-     "unit's speed is the grid's)"),
-    ("kp", ("governor", "kp"), 0.0, 20.0, "any frequency step (the PID output's jump)"),
-    ("ki_per_s", ("governor", "ki_per_s"), 0.0, 5.0, "a frequency step (the PID output's slope)"),
-)
-
-
-def _plan_value(plan: Plan, path):
-    section, key = path
-    if key == "water_starting_time_s":
-        return plan.unit.tw_s
-    return getattr(getattr(plan, section), key)
-
-
-def _with_values(plan: Plan, values: dict) -> Plan:
-    for name, (section, key), *_ in CALIBRATED:
-        if name in values:
-            changes = {key: values[name]}
-            if key == "water_starting_time_s":
-                changes["conduits"] = None
-            plan = plan.model_copy(update={section: getattr(plan, section).model_copy(update=changes)})
-    return plan
-
-
 def calibrate(plan: Plan, traces: dict, tests=None) -> dict:
     """Fit the plan's uncertain parameters over the tests at once (least squares).
 
@@ -100,11 +62,12 @@ def calibrate(plan: Plan, traces: dict, tests=None) -> dict:
     parameters the tests cannot identify (with the test that would).
     """
     ds = Dataset.build(plan, traces, tests)
-    names = [c[0] for c in CALIBRATED]
-    start = [float(np.clip(_plan_value(plan, c[1]), c[2], c[3])) for c in CALIBRATED]
-    fit = fit_parameters(ds, lambda v: _with_values(plan, v), names, [c[2] for c in CALIBRATED],
-                         [c[3] for c in CALIBRATED], start, max_iterations=6,
-                         identified_by={c[0]: c[4] for c in CALIBRATED})
+    params = [hyp.PLAN_PARAMETERS[name] for name in hyp.CALIBRATED]
+    names = [p.name for p in params]
+    start = [float(np.clip(p.start(plan), p.lower, p.upper)) for p in params]
+    fit = fit_parameters(ds, lambda v: hyp.set_plan_values(plan, v), names,
+                         [p.lower for p in params], [p.upper for p in params], start,
+                         max_iterations=6, identified_by={p.name: p.identified_by for p in params})
     return {
         "plan": dict(zip(names, start, strict=True)),
         "fitted": fit.values,
@@ -113,70 +76,12 @@ def calibrate(plan: Plan, traces: dict, tests=None) -> dict:
     }
 
 
-def _step_like(test) -> bool:
-    return test.disturbance.kind in ("frequency_step", "frequency_ramp", "load_step", "gate_ramp")
-
-
-def _tests_list(numbers) -> str:
-    numbers = sorted(numbers)
-    if not numbers:
-        return ""
-    if len(numbers) == 1:
-        return f"Test #{numbers[0]}"
-    return "Tests " + ", ".join(f"#{n}" for n in numbers[:-1]) + f" and #{numbers[-1]}"
-
-
-def _evidence(name: str, plan: Plan, traces: dict, sims: dict, values: dict, tests) -> str:
+def _evidence(name: str, plan: Plan, traces: dict, sims: dict, values: dict, tests,
+              library) -> str:
     """A sentence of what the measurements show that the plan's model does not."""
-    from ..analysis import step as st
-
-    if name == "servo_dead_time":
-        delays = {}
-        for n in tests:
-            test, tr = plan.test(n), traces[n]
-            if _step_like(test) and "gate" in tr.signals and "pid_out" in tr.signals:
-                d_meas = (st.dead_time_s(tr.time_s, tr.signals["gate"], test.start_s)
-                          - st.dead_time_s(tr.time_s, tr.signals["pid_out"], test.start_s))
-                d_sim = (st.dead_time_s(sims[n].time_s, sims[n].signals["gate"], test.start_s)
-                         - st.dead_time_s(sims[n].time_s, sims[n].signals["pid_out"], test.start_s))
-                if math.isfinite(d_meas) and math.isfinite(d_sim):
-                    delays[n] = (d_meas, d_sim)
-        if delays:
-            mean_meas = np.mean([v[0] for v in delays.values()])
-            mean_sim = np.mean([v[1] for v in delays.values()])
-            return (f"The gate starts moving {mean_meas:.2f} s after the PID output in "
-                    f"{_tests_list(delays)}; the plan's model moves it after {mean_sim:.2f} s.")
-    if name in ("water_starting_time", "turbine_characteristic", "tailwater_rise",
-                "opening_rate_limit", "closing_rate_limit"):
-        rows = []
-        for n in tests:
-            test, tr = plan.test(n), traces[n]
-            if not _step_like(test) or "TU_pelec" not in tr.signals or "gate" not in tr.signals:
-                continue
-            if name == "water_starting_time":
-                wm = st.water_hammer(tr.time_s, tr.signals["TU_pelec"], tr.signals["gate"], test.start_s)
-                ws = st.water_hammer(sims[n].time_s, sims[n].signals["TU_pelec"],
-                                     sims[n].signals["gate"], test.start_s)
-                rows.append(f"{100 * abs(wm.depth_pu):.1f} % against the model's "
-                            f"{100 * abs(ws.depth_pu):.1f} % in Test #{n}")
-            elif name in ("opening_rate_limit", "closing_rate_limit"):
-                rm = st.max_rate_per_s(tr.time_s, tr.signals["gate"], test.start_s)
-                rs = st.max_rate_per_s(sims[n].time_s, sims[n].signals["gate"], test.start_s)
-                rows.append(f"{abs(rm):.3f} pu/s against the model's {abs(rs):.3f} pu/s in Test #{n}")
-            else:
-                lm = st.levels(tr.time_s, tr.signals["TU_pelec"], test.start_s)
-                ls = st.levels(sims[n].time_s, sims[n].signals["TU_pelec"], test.start_s)
-                rows.append(f"{lm.change:+.4f} pu against the model's {ls.change:+.4f} pu in "
-                            f"Test #{n}")
-        if rows:
-            what = {"water_starting_time": "The water hammer's depth is",
-                    "opening_rate_limit": "The gate's fastest speed is",
-                    "closing_rate_limit": "The gate's fastest speed is",
-                    "turbine_characteristic": "The power's steady change is",
-                    "tailwater_rise": "The power's steady change is"}[name]
-            return f"{what} " + "; ".join(rows[:3]) + "."
-    h = hyp.BY_NAME[name]
-    return f"Signature: {h.signature}."
+    h = {x.name: x for x in library}[name]
+    text = h.evidence(plan, traces, sims, values, tests) if h.evidence else None
+    return text or f"Signature: {h.signature}."
 
 
 def _comparison(plan, test, trace, sim) -> dict:
@@ -205,6 +110,7 @@ def validate_run(
     write_plan: str | Path | None = None,
     progress: Progress | None = None,
     workers: int | None = None,
+    library=hyp.LIBRARY,
 ) -> dict:
     """Validate the plan's model against a bench run; write ``validation.json``.
 
@@ -244,7 +150,8 @@ def validate_run(
         raise ValidationError(f"--write-plan {write_plan}: exists already; not overwritten")
     numbers = sorted(traces)
 
-    diag: Diagnosis = diagnose(plan, traces, numbers, progress=progress, workers=workers)
+    diag: Diagnosis = diagnose(plan, traces, numbers, library=library, progress=progress,
+                               workers=workers)
     progress("Replays", 0, 3, "the plan's model")
     base_sims = {n: replay(plan, plan.test(n), traces[n]) for n in numbers}
     progress("Replays", 1, 3, "the extended model")
@@ -261,8 +168,8 @@ def validate_run(
             "name": name,
             "parameters": values,
             "uncertainty": diag.uncertainty.get(name, {}),
-            "evidence": _evidence(name, plan, traces, base_sims, values, numbers),
-            "signature": hyp.BY_NAME[name].signature,
+            "evidence": _evidence(name, plan, traces, base_sims, values, numbers, library),
+            "signature": {h.name: h for h in library}[name].signature,
         })
     nrmse, gain, comparison, figures = {}, {}, {}, {}
     for i, n in enumerate(numbers):

@@ -113,3 +113,8 @@ EXTENSION = Extension(
     check=check,
     describe="the penstock's elasticity: pressure waves of travel time Te",
 )
+
+
+def finest_segments(wave_travel_time_s: float, step_s: float, most: int = 10) -> int:
+    """The most segments (2 to ``most``) whose travel time holds 5 steps (:func:`check`)."""
+    return int(np.clip(wave_travel_time_s / (5 * step_s), 2, most))

@@ -1,0 +1,26 @@
+"""An elastic water column: the penstock's pressure waves."""
+
+from __future__ import annotations
+
+from ...model.extensions.elastic_water_column import ElasticWaterColumn, finest_segments
+from .base import Hypothesis, Parameter, with_extension
+
+
+def _start(plan):
+    return 0.25
+
+
+def apply(plan, v):
+    te = v["wave_travel_time_s"]
+    segments = finest_segments(te, plan.simulation.step_s)
+    return with_extension(plan, "elastic_water_column",
+                          ElasticWaterColumn(wave_travel_time_s=float(te), segments=segments))
+
+
+HYPOTHESIS = Hypothesis(
+    "elastic_water_column",
+    (Parameter("wave_travel_time_s", 0.05, 1.0, _start, "wave travel time L/a"),),
+    apply,
+    "a resonance of power and head at 1/(4 Te) that the rigid column does not have",
+    "the frequency sweep above 0.3 Hz (Test #2)",
+)

@@ -1,0 +1,77 @@
+"""The plan's own values that the validation fits: bounds and the tests that identify them.
+
+One table for the diagnosis' hypotheses that change a plan value (a rate limit, Tw...) and
+for the calibration of the plan's uncertain parameters, so that both fit within the same
+bounds.
+"""
+
+from __future__ import annotations
+
+from .base import Parameter
+
+
+def _tw(plan):
+    return plan.unit.tw_s
+
+
+def _plan_value(section: str, key: str):
+    return _PlanValue(section, key)
+
+
+class _PlanValue:
+    """The plan's present value of ``section.key`` (picklable)."""
+
+    def __init__(self, section, key):
+        self.section, self.key = section, key
+
+    def __call__(self, plan):
+        return getattr(getattr(plan, self.section), self.key)
+
+
+_SPEED = ("an off-line island test or a test with the unit's speed varying (on the bench the "
+          "unit's speed is the grid's)")
+
+PLAN_PARAMETERS = {p.name: p for p in (
+    Parameter("water_starting_time_s", 0.2, 6.0, _tw, "water starting time",
+              "a gate-control ramp or any fast gate movement", ("unit", "water_starting_time_s")),
+    Parameter("opening_rate_pu_per_s", 0.005, 1.0, _plan_value("servo", "opening_rate_pu_per_s"),
+              "maximum opening speed", "a large negative frequency step",
+              ("servo", "opening_rate_pu_per_s")),
+    Parameter("closing_rate_pu_per_s", 0.005, 1.0, _plan_value("servo", "closing_rate_pu_per_s"),
+              "maximum closing speed", "a large positive frequency step",
+              ("servo", "closing_rate_pu_per_s")),
+    Parameter("valve_time_constant_s", 0.0, 1.0, _plan_value("servo", "valve_time_constant_s"),
+              "valve time constant", "the frequency sweep above 1 Hz",
+              ("servo", "valve_time_constant_s")),
+    Parameter("a12", -1.0, 1.0, _plan_value("unit", "a12"), "flow change with speed", _SPEED,
+              ("unit", "a12")),
+    Parameter("ab22", -1.0, 1.0, _plan_value("unit", "ab22"), "power change with speed", _SPEED,
+              ("unit", "ab22")),
+    Parameter("kp", 0.0, 20.0, _plan_value("governor", "kp"), "proportional gain",
+              "any frequency step (the PID output's jump)", ("governor", "kp")),
+    Parameter("ki_per_s", 0.0, 5.0, _plan_value("governor", "ki_per_s"), "integral gain",
+              "a frequency step (the PID output's slope)", ("governor", "ki_per_s")),
+    Parameter("dead_band_pu", 0.0, 0.005, _plan_value("governor", "dead_band_pu"),
+              "frequency dead band, half width", "the +/-0.001 pu steps beside the +/-0.005 pu ones",
+              ("governor", "dead_band_pu")),
+)}
+"""Every plan value the validation may fit, by name."""
+
+CALIBRATED = ("water_starting_time_s", "opening_rate_pu_per_s", "closing_rate_pu_per_s",
+              "valve_time_constant_s", "a12", "ab22", "kp", "ki_per_s")
+"""The plan's uncertain parameters that the calibration fits, in order."""
+
+
+def set_plan_values(plan, values: dict):
+    """``plan`` with the named plan values set (validated), section by section."""
+    from .base import with_values
+
+    by_section: dict[str, dict] = {}
+    for name, v in values.items():
+        section, key = PLAN_PARAMETERS[name].path
+        by_section.setdefault(section, {})[key] = v
+        if key == "water_starting_time_s":
+            by_section[section]["conduits"] = None  # Tw given, not computed from conduits
+    for section, changes in by_section.items():
+        plan = with_values(plan, section, **changes)
+    return plan

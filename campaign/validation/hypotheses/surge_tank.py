@@ -1,0 +1,35 @@
+"""A surge tank upstream of the penstock: the mass oscillation."""
+
+from __future__ import annotations
+
+from ...model.extensions.surge_tank import SurgeTank, tunnel_length_m
+from .base import Hypothesis, Parameter, with_extension
+
+
+def _tunnel_start(plan):
+    return 10.0
+
+
+def _tank_start(plan):
+    return 300.0
+
+
+def apply(plan, v):
+    u = plan.unit
+    area = 1.0  # the tunnel's length and section only enter through L / A
+    length = tunnel_length_m(v["tunnel_water_starting_time_s"], u, area)
+    tank = v["tank_filling_time_s"] * u.rated_flow_m3s / u.rated_net_head_m
+    return with_extension(plan, "surge_tank", SurgeTank(
+        tunnel_length_m=float(length), tunnel_area_m2=area, tank_area_m2=float(tank)))
+
+
+HYPOTHESIS = Hypothesis(
+    "surge_tank",
+    (Parameter("tunnel_water_starting_time_s", 1.0, 60.0, _tunnel_start,
+               "headrace tunnel water starting time"),
+     Parameter("tank_filling_time_s", 20.0, 3000.0, _tank_start,
+               "surge chamber storage constant A_s Hr / Qr")),
+    apply,
+    "a slow oscillation of power after a step (tens of seconds to minutes)",
+    "long load or frequency steps (several minutes)",
+)
