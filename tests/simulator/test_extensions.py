@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from campaign.model.extensions import REGISTRY
 from campaign.model.hydraulics import elastic_first_resonance_hz, surge_tank_period_s
 from campaign.plan.schema import (
     ElasticWaterColumn,
     GateRamp,
     OperatingPoint,
     SurgeTank,
-    TailwaterRise,
 )
 from campaign.simulator import simulate
 
@@ -33,33 +33,15 @@ def baseline(example_plan):
     return simulate(example_plan, 1, duration_s=DURATION_S)
 
 
-NEUTRAL = {
-    "servo_dead_time_s": {"servo_dead_time_s": 0.0},
-    "backlash_pu": {"backlash_pu": 0.0},
-    "power_transducer_lag_s": {"power_transducer_lag_s": 0.0},
-    "frequency_transducer_lag_s": {"frequency_transducer_lag_s": 0.0},
-    "tailwater_rise": {"tailwater_rise": TailwaterRise(rise_m_per_m3s=0.0, lag_s=2.0)},
-}
-ON = {
-    "servo_dead_time_s": {"servo_dead_time_s": 0.2},
-    "backlash_pu": {"backlash_pu": 0.01},
-    "power_transducer_lag_s": {"power_transducer_lag_s": 0.5},
-    "frequency_transducer_lag_s": {"frequency_transducer_lag_s": 0.5},
-    "tailwater_rise": {"tailwater_rise": TailwaterRise(rise_m_per_m3s=0.05, lag_s=2.0)},
-    "elastic_water_column": {
-        "elastic_water_column": ElasticWaterColumn(wave_travel_time_s=0.5, segments=10)
-    },
-    "surge_tank": {
-        "surge_tank": SurgeTank(tunnel_length_m=2000, tunnel_area_m2=50, tank_area_m2=300)
-    },
-}
+# from the registry: every extension's neutral value (an absent section is the baseline
+# itself) and its "on" value
+NEUTRAL = {e.key: {e.key: e.neutral} for e in REGISTRY if e.neutral is not None}
+ON = {e.key: {e.key: e.on} for e in REGISTRY}
 
 
 def test_example_plan_has_every_extension_off(example_plan):
-    ext = example_plan.extensions
-    assert ext.servo_dead_time_s == ext.backlash_pu == 0.0
-    assert ext.power_transducer_lag_s == ext.frequency_transducer_lag_s == 0.0
-    assert ext.elastic_water_column is ext.surge_tank is ext.tailwater_rise is None
+    for e in REGISTRY:
+        assert not e.is_on(getattr(example_plan.extensions, e.key)), e.key
 
 
 @pytest.mark.parametrize("name", list(NEUTRAL))
