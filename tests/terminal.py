@@ -27,7 +27,7 @@ import sys
 from pathlib import Path
 import campaign.cli as cli
 if sys.argv[1]:
-    cli.example_plan = lambda: Path(sys.argv[1])  # the demo on a short plan
+    cli.demo.example_plan = lambda: Path(sys.argv[1])  # the demo on a short plan
 cli.app(args=sys.argv[2:], prog_name="campaign")
 """
 

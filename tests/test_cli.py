@@ -258,7 +258,7 @@ def test_demo_plan_is_the_bundled_example():
 
 
 def test_demo_refuses_an_existing_folder(tmp_path, monkeypatch):
-    monkeypatch.setattr(campaign.cli, "example_plan", lambda: short_plan(tmp_path))
+    monkeypatch.setattr(campaign.cli.demo, "example_plan", lambda: short_plan(tmp_path))
     (tmp_path / "demo").mkdir()
     assert_user_error(invoke("demo", "--out", tmp_path / "demo"), "exists already")
 

@@ -209,7 +209,7 @@ def test_tables_fit_the_width_without_breaking_identifiers(width, sim_run, workd
 @pytest.mark.parametrize("width", [40, 80, 132])
 def test_progress_line_has_a_fixed_width(width, monkeypatch):
     term = Console(file=io.StringIO(), width=width, force_terminal=True, color_system="standard")
-    monkeypatch.setattr(campaign.cli, "err_console", term)
+    monkeypatch.setattr(campaign.cli.progress, "err_console", term)
     with campaign.cli.ProgressLine() as bar:
         for stage, done, total, item in [
             ("Figures", 0, 3, ""), ("Figures", 1, 3, "Test #1. A caption [/] " * 6),

@@ -1,0 +1,87 @@
+"""``campaign validate``: a bench run replayed on the plan's model, which is extended and
+calibrated where it differs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.text import Text
+
+from .core import _parse_tests
+from .outcome import _outcome
+from .output import Col, _bullets, _emit_json, _print, console, fit_table, percent
+from .progress import ProgressLine
+
+
+def render_validation(result: dict, out: Console) -> None:
+    """The verdict, findings, warnings, NRMSE per test and signal, the hypotheses tried."""
+    style = {"extended": "bold green", "adequate": "green", "unexplained": "bold yellow"}
+    _print(out, "Verdict: ", (result["verdict"], style.get(result["verdict"], "")))
+    _bullets(out, Text("-"), result["findings"])
+    _bullets(out, Text("warning:", style="yellow"), result["warnings"])
+    rows = [(n, sig, v) for n, sigs in result["nrmse"].items() for sig, v in sigs.items()]
+    out.print(fit_table("NRMSE: plan's model, extended model", [[
+        Col("#", [n for n, _, _ in rows], justify="right"),
+        Col("signal", [s for _, s, _ in rows]),
+        Col("plan", [percent(v["baseline"]) for *_, v in rows], justify="right"),
+        Col("extended", [percent(v["extended"]) for *_, v in rows], justify="right"),
+        Col("gain", [percent(v["baseline"] - v["extended"], signed=True) for *_, v in rows],
+            justify="right"),
+    ]], out.width))
+    ranking = result["ranking"]
+    if not ranking:
+        _print(out, "Hypotheses tried: none (the plan's model is within the noise)"
+               if result["verdict"] == "adequate" else "Hypotheses tried: none")
+    else:
+        params = [[f"{k}={v:.4g}" for k, v in r["parameters"].items()] for r in ranking]
+        head = [Col("round", [str(r["round"]) for r in ranking], justify="right", drop=3)]
+        tail = [
+            Col("ΔBIC", [f"{r['delta_bic']:.0f}" for r in ranking], justify="right"),
+            Col("removed", [percent(r["residual_share_removed"], 0) for r in ranking],
+                justify="right", drop=2),
+            Col("cross-val.", [r["cross_validation"] for r in ranking], justify="right",
+                drop=1),
+            Col("kept", ["yes" if r["kept"] else "" for r in ranking]),
+        ]
+        name = Col("hypothesis", [r["name"] for r in ranking])
+        stacked = Col("hypothesis / parameters", [  # 'name = value' wraps before the '='
+            Text(r["name"]) + Text("".join(f"\n {p.replace('=', ' = ')}" for p in ps),
+                                   style="cyan")
+            for r, ps in zip(ranking, params, strict=True)], wrap=True, cap=None)
+        out.print(fit_table("Hypotheses tried", [
+            [*head, name, *tail, Col("parameters", [", ".join(p) for p in params],
+                                     wrap=True, cap=None)],
+            [*head, stacked, *tail],
+        ], out.width))
+    written = [str(Path(result["run"]) / "validation.json")]
+    if result.get("extended_plan"):
+        written.append(result["extended_plan"])
+    _print(out, "Written: ", ", ".join(written))
+    if result.get("replaced"):
+        _print(out, "Earlier validation: ", result["replaced"])
+    _bullets(out, Text("stale:", style="yellow"), result.get("stale_reports") or [])
+
+
+def validate_cmd(
+    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="A bench run folder "
+                                   "(campaign run PLAN --source bench)."),
+    tests: str | None = typer.Option(None, metavar="N,N...", help="Test numbers to use, "
+                                     "e.g. 1,2,3,4 (all if absent)."),
+    write_plan: Path | None = typer.Option(None, "--write-plan", metavar="PLAN",
+                                           help="Write the plan with the fitted extensions "
+                                           "here (must not exist)."),
+    as_json: bool = typer.Option(False, "--json", help="Print validation.json."),
+):
+    """Replay a bench run on the plan's model, name what it gets wrong, extend and calibrate it."""
+    with _outcome():
+        with ProgressLine() as bar:
+            from ..validation.validate import validate_run
+
+            result = validate_run(run_dir, tests=_parse_tests(tests), write_plan=write_plan,
+                                  progress=bar)
+        if as_json:
+            _emit_json(result)
+        else:
+            render_validation(result, console)
