@@ -133,7 +133,7 @@ def panel_settings(plan, test) -> dict:
 
 def planning_context(plan) -> dict:
     """The planning template's context."""
-    from .context import disturbance_text
+    from .chapters.words import disturbance_text
     from .preparation import checklist
 
     u = plan.unit

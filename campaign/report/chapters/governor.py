@@ -1,0 +1,103 @@
+"""The speed governor model chapter: the governor's and the servomotor's settings and block
+diagrams (Figures 5 and 6), the servomotor characteristic (Figure 7) and the PSS emulator's
+settings (Table 2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .figure_list import FigureList
+
+Row = tuple[str, str, str]
+"""A settings row: (setting, value, unit)."""
+
+
+def settings_rows(plan) -> dict[str, list[Row]]:
+    """The rows of the settings tables, by table: ``'governor'`` (the PID speed governor of
+    Figure 5) and ``'servo'`` (the gate servomotor chain of Figure 6), each row (setting,
+    value, unit).
+
+    The model extensions that the plan switches on (``plan.extensions``; today the
+    servomotor's dead time and the linkage backlash) add their rows to the servomotor's
+    table; an extension that is off adds none.
+    """
+    gov, servo = plan.governor, plan.servo
+    governor = [
+        ("Proportional gain Kp", f"{gov.kp:g}", "pu stroke / pu frequency"),
+        ("Integral gain Ki", f"{gov.ki_per_s:g}", "pu stroke / pu frequency / s"),
+        ("Derivative gain Kd", f"{gov.kd_s:g}", "pu stroke · s / pu frequency"),
+        ("Derivative filter Td", f"{gov.derivative_filter_s:g}", "s"),
+        ("Permanent droop R", f"{gov.permanent_droop_pu:g}", "pu"),
+        ("Droop feedback", gov.feedback, ""),
+        ("Power transducer time constant", f"{gov.power_transducer_s:g}", "s"),
+        ("Frequency transducer time constant Tf", f"{gov.frequency_transducer_s:g}", "s"),
+        ("Frequency dead band (half width)", f"{gov.dead_band_pu:g}", "pu"),
+        ("PID output limits", f"{gov.output_min_pu:g} … {gov.output_max_pu:g}", "pu stroke"),
+    ]
+    servo_rows = [
+        ("Position loop gain Kv", f"{servo.valve_gain_per_s:g}", "1/s"),
+        ("Distributing valve time constant Tv", f"{servo.valve_time_constant_s:g}", "s"),
+        ("Valve characteristic", "table" if servo.valve_characteristic else "linear", ""),
+        ("Maximum opening speed", f"{servo.opening_rate_pu_per_s:g}", "pu/s"),
+        ("Maximum closing speed", f"{servo.closing_rate_pu_per_s:g}", "pu/s"),
+        ("Position limits", f"{servo.position_min_pu:g} … {servo.position_max_pu:g}", "pu"),
+    ]
+    ext = plan.extensions
+    if ext.servo_dead_time_s:
+        servo_rows.append(("Dead time", f"{ext.servo_dead_time_s:g}", "s"))
+    if ext.backlash_pu:
+        servo_rows.append(("Linkage backlash", f"{ext.backlash_pu:g}", "pu"))
+    return {"governor": governor, "servo": servo_rows}
+
+
+def pss_settings(plan) -> dict | None:
+    """The PSS emulator's table: its frequency bands and its other settings (None without a
+    ``pss`` section)."""
+    pss = plan.pss
+    if pss is None:
+        return None
+    return {
+        "bands": [{"name": b.name, "washout_s": f"{b.washout_s:g}", "gain": f"{b.gain_pu:g}",
+                   "lead_lags": ", ".join(f"({ll.lead_s:g} s / {ll.lag_s:g} s)"
+                                          for ll in b.lead_lags) or "–"}
+                  for b in pss.bands],
+        "rows": [("Output limit", f"{pss.output_limit_pu:g}", "pu"),
+                 ("Exciter gain KA", f"{pss.exciter_gain_pu:g}", "pu/pu"),
+                 ("Voltage transducer TR", f"{pss.voltage_transducer_s:g}", "s"),
+                 ("Load voltage coefficient Np", f"{pss.load_voltage_coefficient_np:g}",
+                  "pu/pu")],
+    }
+
+
+def governor_chapter(plan) -> dict:
+    """The chapter's tables (``settings`` in the templates)."""
+    return {**settings_rows(plan), "pss": pss_settings(plan)}
+
+
+def governor_figures(figures: FigureList, plan) -> dict:
+    """Add Figures 5-7 to ``figures``: the governor's and the servomotor's block diagrams
+    and the servomotor characteristic."""
+    gov, servo, ext = plan.governor, plan.servo, plan.extensions
+    figs = {}
+    figs["governor"] = figures.governor_diagram(
+        "fig-governor-diagram", "PID speed governor model block diagram",
+        gov.kp, gov.ki_per_s, gov.kd_s, gov.derivative_filter_s,
+        gov.permanent_droop_pu, gov.feedback, gov.frequency_transducer_s, gov.dead_band_pu,
+        gov.output_min_pu, gov.output_max_pu, gov.power_transducer_s)
+    vc = servo.valve_characteristic
+    figs["servo"] = figures.servo_diagram(
+        "fig-servo-diagram", "Gate servomotor model",
+        servo.valve_gain_per_s, servo.valve_time_constant_s, servo.opening_rate_pu_per_s,
+        servo.closing_rate_pu_per_s, servo.position_min_pu, servo.position_max_pu,
+        vc is not None, ext.servo_dead_time_s, ext.backlash_pu)
+    if vc is not None:
+        opening, speed = np.asarray(vc.opening_pu), np.asarray(vc.speed_pu_per_s)
+    else:
+        lim = max(servo.opening_rate_pu_per_s, servo.closing_rate_pu_per_s) * 1.5
+        opening = np.linspace(-lim, lim, 41)
+        speed = opening
+    figs["servo_curve"] = figures.servo_characteristic(
+        "fig-servo-curve", "Gate servomotor characteristic curve",
+        opening, speed, servo.opening_rate_pu_per_s, servo.closing_rate_pu_per_s, vc is not None)
+    return figs

@@ -1,0 +1,95 @@
+"""The model's curves the report draws beside the records: the off-line simulations of the
+closed loop tests (Figures 18-20), the validation's overlays, and the mechanical power
+estimated from the gate (Figures 14 and 17).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import CampaignError
+from ...model.turbine import characteristics_from_plan
+
+
+def estimated_mechanical_power(plan, time_s, gate_pu, power_pu, start_s):
+    """Mechanical power from the polynomial P(G) of the gate (Equation 10), with the offset
+    that matches the measured power before the disturbance (Figures 14 and 17) [pu]."""
+    ch = characteristics_from_plan(plan.unit)
+    est = np.asarray(ch.power_at_rated_head_pu(np.asarray(gate_pu)), dtype=float)
+    pre = np.asarray(time_s) < start_s
+    if not pre.any():
+        pre = np.zeros_like(est, dtype=bool)
+        pre[0] = True
+    offset = float(np.mean(np.asarray(power_pu)[pre]) - np.mean(est[pre]))
+    return est + offset
+
+
+OVERLAY_KEYS = ("measured", "plan", "extended", "classical")
+"""The curves of a validation overlay (``validation/<N>.csv``, columns
+``<signal>_<key>_pu``): the record, and its replays on the plan's model, the extended model
+and the classical model."""
+
+
+@dataclass(frozen=True)
+class Overlay:
+    """A test's validation overlay: ``time_s`` [s] and each curve by (signal, key) [pu]."""
+
+    time_s: np.ndarray
+    columns: dict[tuple[str, str], np.ndarray]
+
+
+def read_overlay(path) -> Overlay:
+    """Read a ``validation/<N>.csv`` as ``campaign validate`` writes it."""
+    import pandas as pd
+
+    table = pd.read_csv(path)
+    columns = {}
+    for name in table.columns:
+        for key in OVERLAY_KEYS:
+            if name.endswith(f"_{key}_pu"):
+                columns[name[:-len(f"_{key}_pu")], key] = table[name].to_numpy()
+                break
+    return Overlay(table["time_s"].to_numpy(), columns)
+
+
+class ModelCurves:
+    """The simulations a run's closed loop tests are compared with, made once per test."""
+
+    def __init__(self, run):
+        self.run = run
+        self._closed_loop: dict[int, dict] = {}
+        self._overlays: dict[int, Overlay | None] = {}
+
+    def overlay(self, number: int) -> Overlay | None:
+        """The validation's overlay of a test (None without a validation of the test, or
+        when its overlay file is missing)."""
+        if number not in self._overlays:
+            v = self.run.validation
+            path = self.run.path(f"validation/{number}.csv", "validation overlays")
+            ok = v is not None and number in {int(n) for n in v.get("tests", [])}
+            self._overlays[number] = read_overlay(path) if ok and path.is_file() else None
+        return self._overlays[number]
+
+    def closed_loop(self, test) -> dict[str, object]:
+        """The plan's model (for a bench run) and the classical model of a closed loop test,
+        by ``'model'`` and ``'classical'``: each with ``time_s`` [s] and ``signals`` [pu]; a
+        model that cannot simulate the test is left out."""
+        if test.number not in self._closed_loop:
+            self._closed_loop[test.number] = self._simulate(test)
+        return self._closed_loop[test.number]
+
+    def _simulate(self, test) -> dict[str, object]:
+        from ...simulator import simulate
+
+        out = {}
+        wanted = [("classical", "ieee")]
+        if self.run.source != "sim":
+            wanted.insert(0, ("model", None))
+        for key, model in wanted:
+            try:
+                out[key] = simulate(self.run.plan, test, turbine_model=model)
+            except (CampaignError, ValueError):
+                continue
+        return out

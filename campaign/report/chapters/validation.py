@@ -1,0 +1,116 @@
+"""The model validation chapter, when the run folder has a ``validation.json`` (``campaign
+validate``): the verdict and findings, the causes found with their parameters, the NRMSE of
+the plan's and the extended model, the tests' figures measured and simulated, the hypotheses
+tried, the calibration, and the overlays of each test (measured, plan's model, extended
+model, classical model) like Figures 18-20.
+"""
+
+from __future__ import annotations
+
+from ..formatting import fmt_fixed, fmt_value
+from ..style import COLORS
+from .figure_list import FigureList
+from .figure_list import series as _s
+from .test_figures import figure_window
+from .words import FREQ_LABEL, POWER_LABEL, SIGNAL_TEXT, STROKE_LABEL
+
+VALIDATION_SIGNALS = (("freq_dev", "frequency deviation", FREQ_LABEL),
+                      ("gate", "gate servomotor stroke", STROKE_LABEL),
+                      ("TU_pelec", "electric power TU_pelec", POWER_LABEL))
+OVERLAY_CURVES = (("Test", "measured", COLORS["test"], "-", 1.3),
+                  ("Plan's model", "plan", COLORS["model"], "--", None),
+                  ("Extended model", "extended", COLORS["second"], "-.", None),
+                  ("Classical model", "classical", COLORS["classical"], ":", None))
+"""The curves of an overlay figure: (label, the overlay's column, colour, dash, width)."""
+
+SIDE_BY_SIDE = (
+    ("gate dead time [s]", lambda f: (f.get("step") or {}).get("gate", {}).get("dead_time_s")),
+    ("gate delay after the PID output [s]", lambda f: f.get("gate_delay_after_pid_s")),
+    ("TU_pelec steady change [pu]", lambda f: (f.get("step") or {}).get("TU_pelec", {}).get("change")),
+    ("water hammer depth [pu]", lambda f: (f.get("water_hammer") or {}).get("TU_pelec", {}).get("depth_pu")),
+    ("largest gate speed [pu/s]", lambda f: f.get("gate_max_rate_pu_per_s")),
+    ("measured droop [pu]", lambda f: (f.get("droop") or {}).get("measured_droop_pu")),
+    ("lowest frequency deviation [pu]", lambda f: f.get("freq_min_pu")),
+    ("power resonance [Hz]", lambda f: f.get("resonance_hz")),
+    ("sinus gain of the gate [pu/pu]", lambda f: (f.get("sinus") or {}).get("gate", {}).get("gain")),
+    ("sinus phase of TU_pelec [deg]", lambda f: (f.get("sinus") or {}).get("TU_pelec", {}).get("phase_deg")),
+)
+"""The tests' figures compared measured and simulated: (label, how to find it)."""
+
+
+def validation_chapter(run, figures: FigureList, curves) -> dict | None:
+    """The chapter's tables and figures (``validation`` in the templates), None when the run
+    has no validation; its figures are added to ``figures``. ``curves`` (a
+    :class:`~.model_curves.ModelCurves`) reads the overlays."""
+    v = run.validation
+    if v is None:
+        return None
+    fmt = fmt_value
+    causes = []
+    for c in v.get("causes", []):
+        params = [(k, fmt(val), fmt((c.get("uncertainty") or {}).get(k)))
+                  for k, val in (c.get("parameters") or {}).items()]
+        causes.append({"name": c["name"], "params": params, "evidence": c.get("evidence", "")})
+    nrmse = []
+    for n, sigs in (v.get("nrmse") or {}).items():
+        for sig, e in sigs.items():
+            nrmse.append((f"#{n}", SIGNAL_TEXT.get(sig, sig), fmt_fixed(100 * e["baseline"], 2),
+                          fmt_fixed(100 * e["extended"], 2),
+                          fmt_fixed(100 * (e["baseline"] - e["extended"]), 2)))
+    ranking = [(str(r["round"]), r["name"], fmt_fixed(r["delta_bic"], 0),
+                fmt_fixed(100 * r["residual_share_removed"], 0), r["cross_validation"],
+                "yes" if r["kept"] else "",
+                ", ".join(f"{k} = {fmt(x)}" for k, x in (r.get("parameters") or {}).items()))
+               for r in v.get("ranking", [])]
+    side = []
+    for n, figs in (v.get("figures") or {}).items():
+        meas, base = figs.get("measured") or {}, figs.get("baseline") or {}
+        for label, get in SIDE_BY_SIDE:
+            a, b = get(meas), get(base)
+            if a is None and b is None:
+                continue
+            side.append((f"#{n}", label, fmt(a), fmt(b)))
+    cal = v.get("calibration") or {}
+    calibration = [(k, fmt((cal.get("plan") or {}).get(k)), fmt(val),
+                    fmt((cal.get("uncertainty") or {}).get(k)))
+                   for k, val in (cal.get("fitted") or {}).items()]
+    return {
+        "verdict": v.get("verdict"),
+        "findings": v.get("findings", []),
+        "warnings": v.get("warnings", []),
+        "tests": v.get("tests", []),
+        "causes": causes,
+        "nrmse": nrmse,
+        "nrmse_definition": v.get("nrmse_definition", ""),
+        "ranking": ranking,
+        "calibration": calibration,
+        "side_by_side": side,
+        "figures": validation_figures(run, figures, curves),
+    }
+
+
+def validation_figures(run, figures: FigureList, curves) -> list:
+    """Add each validated test's overlays to ``figures``: the frequency deviation (closed
+    loop tests), the gate and the electric power, measured and simulated."""
+    v = run.validation
+    out = []
+    for n in v.get("tests", []):
+        overlay = curves.overlay(int(n))
+        if overlay is None:
+            continue
+        t = overlay.time_s
+        test = run.plan.test(int(n))
+        for sig, what, ylabel in VALIDATION_SIGNALS:
+            if (sig, "measured") not in overlay.columns or (
+                    sig == "freq_dev" and test.mode != "closed_loop"):
+                continue
+            series = []
+            for label, key, color, dash, width in OVERLAY_CURVES:
+                if (sig, key) in overlay.columns and not (key == "extended" and not v.get("causes")):
+                    series.append(_s(label, t, overlay.columns[sig, key], color, dash, width))
+            out.append(figures.time_plot(
+                f"fig-val-t{n}-{sig.lower()}",
+                f"Test #{n}. Test and simulations: {what}",
+                series, ylabel, start_s=test.start_s,
+                window=figure_window(test, run.result(int(n)), float(t[-1]))))
+    return out
