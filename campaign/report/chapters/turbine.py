@@ -40,34 +40,20 @@ def _table_fits(plan):
 
 
 def equations(plan) -> dict:
-    """Equations 8-10: the plan's polynomials, or those fitted on its table."""
-    u = plan.unit
-    p = u.characteristics.polynomial
-
-    def poly(coefs, var):
-        """The polynomial as HTML: ``0.0069 G<sup>3</sup> − 0.5890 G<sup>2</sup> ...``."""
-        from markupsafe import Markup, escape
-
-        deg = len(coefs) - 1
-        parts = []
-        for i, c in enumerate(coefs):
-            k = deg - i
-            x = "" if k == 0 else (f" {var}" if k == 1 else f" {var}<sup>{k}</sup>")
-            sign = "−" if c < 0 else "+"
-            term = f"{escape(f'{abs(c):.4f}')}{x}"
-            parts.append(("−" if c < 0 else "") + term if not parts else f" {sign} {term}")
-        return Markup("".join(parts))
-
-    out = {"kind": "polynomial" if p is not None else "table"}
+    """Equations 8-10: the coefficients of the plan's polynomials, or of those fitted on its
+    table, highest power first (``power_vs_stroke`` None when the plan gives P(G) as
+    P(Q(G))); the template writes them out (``macros.polynomial``)."""
+    p = plan.unit.characteristics.polynomial
     if p is not None:
-        out["q_of_g"] = poly(p.flow_vs_stroke, "G")
-        out["p_of_q"] = poly(p.power_vs_flow, "Q")
-        out["p_of_g"] = poly(p.power_vs_stroke, "G") if p.power_vs_stroke else None
+        coefficients = (p.flow_vs_stroke, p.power_vs_flow, p.power_vs_stroke or None)
     else:
         _, fits = _table_fits(plan)
-        out["q_of_g"] = poly(list(fits.flow_vs_stroke.coefficients), "G")
-        out["p_of_q"] = poly(list(fits.power_vs_flow.coefficients), "Q")
-        out["p_of_g"] = poly(list(fits.power_vs_stroke.coefficients), "G")
+        coefficients = (fits.flow_vs_stroke.coefficients, fits.power_vs_flow.coefficients,
+                        fits.power_vs_stroke.coefficients)
+    names = ("flow_vs_stroke", "power_vs_flow", "power_vs_stroke")
+    out = {"kind": "polynomial" if p is not None else "table"}
+    for name, coefs in zip(names, coefficients, strict=True):
+        out[name] = [float(c) for c in coefs] if coefs is not None else None
     return out
 
 
