@@ -54,8 +54,23 @@ def read_overlay(path) -> Overlay:
     return Overlay(table["time_s"].to_numpy(), columns)
 
 
+@dataclass(frozen=True)
+class Curves:
+    """A model's curves of a test: ``time_s`` [s] and ``signals`` by name [pu]."""
+
+    time_s: np.ndarray
+    signals: dict[str, np.ndarray]
+
+
 class ModelCurves:
-    """The simulations a run's closed loop tests are compared with, made once per test."""
+    """The model's curves a run's closed loop tests are compared with, found once per test.
+
+    Where the run folder has a validation of the test (``validation.json`` and its overlay
+    ``validation/<N>.csv``), they are the validation's replays: the plan's model and the
+    classical model driven by the recorded disturbance from the measured initial power, the
+    curves the validation chapter shows too. Otherwise the test is simulated on both models
+    with the plan's nominal disturbance.
+    """
 
     def __init__(self, run):
         self.run = run
@@ -72,24 +87,40 @@ class ModelCurves:
             self._overlays[number] = read_overlay(path) if ok and path.is_file() else None
         return self._overlays[number]
 
-    def closed_loop(self, test) -> dict[str, object]:
+    def closed_loop(self, test) -> dict[str, Curves]:
         """The plan's model (for a bench run) and the classical model of a closed loop test,
-        by ``'model'`` and ``'classical'``: each with ``time_s`` [s] and ``signals`` [pu]; a
-        model that cannot simulate the test is left out."""
-        if test.number not in self._closed_loop:
-            self._closed_loop[test.number] = self._simulate(test)
-        return self._closed_loop[test.number]
+        by ``'model'`` and ``'classical'``; a model that cannot simulate the test is left
+        out, and a replay has only the signals the validation wrote."""
+        n = test.number
+        if n not in self._closed_loop:
+            overlay = self.overlay(n)
+            self._closed_loop[n] = (self._replayed(overlay) if overlay is not None
+                                    else self._simulate(test))
+        return self._closed_loop[n]
 
-    def _simulate(self, test) -> dict[str, object]:
+    def _wanted(self) -> list[str]:
+        # a simulation run's record is the plan's model itself
+        return ["classical"] if self.run.source == "sim" else ["model", "classical"]
+
+    def _replayed(self, overlay: Overlay) -> dict[str, Curves]:
+        column = {"model": "plan", "classical": "classical"}
+        out = {}
+        for key in self._wanted():
+            signals = {sig: values for (sig, k), values in overlay.columns.items()
+                       if k == column[key]}
+            if signals:
+                out[key] = Curves(overlay.time_s, signals)
+        return out
+
+    def _simulate(self, test) -> dict[str, Curves]:
         from ...simulator import simulate
 
+        turbine_model = {"model": None, "classical": "ieee"}
         out = {}
-        wanted = [("classical", "ieee")]
-        if self.run.source != "sim":
-            wanted.insert(0, ("model", None))
-        for key, model in wanted:
+        for key in self._wanted():
             try:
-                out[key] = simulate(self.run.plan, test, turbine_model=model)
+                r = simulate(self.run.plan, test, turbine_model=turbine_model[key])
             except (CampaignError, ValueError):
                 continue
+            out[key] = Curves(r.time_s, r.signals)
         return out

@@ -18,7 +18,8 @@ load step with PSS                 the above, and the simulated electric power a
 =================================  ==========================================================
 
 A figure is left out when the run has none of its signals (a bench run records only some).
-The simulations of Figures 18-20 are :mod:`.model_curves`'.
+The model's curves of Figures 18-20 are :mod:`.model_curves`': the validation's replays of
+the test where the run folder has them, simulations otherwise.
 """
 
 from __future__ import annotations
@@ -99,7 +100,7 @@ def pss_counterpart(plan, test, numbers):
     return None
 
 
-def test_figures(figures: FigureList, run, test, res, trace, numbers,
+def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                  curves) -> list[FigureJob]:
     """Add a test's figures to ``figures``; returns them, in order.
 
@@ -260,7 +261,7 @@ def _overlay(figures, name, test, trace, this, curves, win):
         dash = "-" if k != "Sim_pelec" else "-."
         series.append(_s(f"{this}{suffix}", t, s[k], COLORS["test"], dash, 1.3))
         for key, label in (("model", "Plan's model"), ("classical", "Classical model")):
-            if key in sims:
+            if key in sims and k in sims[key].signals:
                 r = sims[key]
                 series.append(_s(f"{label}{suffix}", r.time_s, r.signals[k],
                                  COLORS[key], "--" if k != "Sim_pelec" else ":"))

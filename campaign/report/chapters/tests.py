@@ -11,7 +11,7 @@ from __future__ import annotations
 from ...errors import CampaignError
 from ..discussion import render_markdown
 from ..formatting import fmt_expected, fmt_fixed, fmt_value
-from .test_figures import test_figures
+from .test_figures import figures_of_test
 from .words import KIND_TEXT, SIGNAL_TEXT, disturbance_text
 
 STEP_COLUMNS = [("initial", "initial", ""), ("final", "final", ""), ("change", "change", ""),
@@ -30,7 +30,7 @@ def tests_chapter(run, discussion, figures, curves) -> list[dict]:
         res = run.result(n)
         trace = run.trace(n)
         step_rows, rows = computed_rows(test, res)
-        figs = test_figures(figures, run, test, res, trace, set(numbers), curves)
+        figs = figures_of_test(figures, run, test, res, trace, set(numbers), curves)
         md = discussion.tests.get(n)
         out.append({
             "number": n,
