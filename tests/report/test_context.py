@@ -1,0 +1,162 @@
+"""The report's context, chapter by chapter, without a render: the settings tables, the
+polynomials written out by the template, and the model's curves of the closed loop tests
+(the validation's replays where the run has them, simulations otherwise)."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+
+import campaign.simulator
+from campaign.plan import load_plan
+from campaign.report.chapters.figure_list import FigureList
+from campaign.report.chapters.governor import settings_rows
+from campaign.report.chapters.model_curves import ModelCurves
+from campaign.report.chapters.test_figures import figures_of_test
+from campaign.report.chapters.turbine import equations
+from campaign.report.render import environment, search_path
+from campaign.run_folder import write_columns_csv
+
+from .conftest import EXAMPLE
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return load_plan(EXAMPLE)
+
+
+# ----------------------------------------------------------------- settings tables
+
+
+def test_settings_rows_add_the_extensions_only_when_they_are_on(plan):
+    rows = settings_rows(plan)
+    assert list(rows) == ["governor", "servo"]
+    assert rows["governor"][0] == ("Proportional gain Kp", "2", "pu stroke / pu frequency")
+    assert len(rows["governor"]) == 10
+    assert [label for label, _, _ in rows["servo"]] == [
+        "Position loop gain Kv", "Distributing valve time constant Tv", "Valve characteristic",
+        "Maximum opening speed", "Maximum closing speed", "Position limits"]
+    on = plan.model_copy(update={"extensions": plan.extensions.model_copy(
+        update={"servo_dead_time_s": 0.15, "backlash_pu": 0.004})})
+    servo = settings_rows(on)["servo"]
+    assert servo[:6] == rows["servo"]
+    assert servo[6:] == [("Dead time", "0.15", "s"), ("Linkage backlash", "0.004", "pu")]
+
+
+# ----------------------------------------------------------------- equations
+
+
+@pytest.fixture(scope="module")
+def macros():
+    return environment(search_path(None)).get_template("macros.html.j2").make_module()
+
+
+@pytest.mark.parametrize("coefs, var, html", [
+    ([0.0069, -0.5890, 1.8507, -0.2686], "G",
+     "0.0069 G<sup>3</sup> − 0.5890 G<sup>2</sup> + 1.8507 G − 0.2686"),
+    ([-1.0311, 1.5282], "Q", "−1.0311 Q + 1.5282"),
+    ([2, 0.0, -0.00004], "G", "2.0000 G<sup>2</sup> + 0.0000 G − 0.0000"),
+    ([0.5], "G", "0.5000"),
+])
+def test_the_polynomial_macro_writes_the_coefficients(macros, coefs, var, html):
+    assert str(macros.polynomial(coefs, var)) == html
+
+
+def test_the_equations_are_coefficients_not_html(plan):
+    eq = equations(plan)
+    p = plan.unit.characteristics.polynomial
+    assert eq == {"kind": "polynomial", "flow_vs_stroke": p.flow_vs_stroke,
+                  "power_vs_flow": p.power_vs_flow, "power_vs_stroke": p.power_vs_stroke}
+    assert all(type(c) is float for c in eq["flow_vs_stroke"])
+
+
+# ----------------------------------------------------------------- the model's curves
+
+
+def fake_run(plan, folder, validated=(), source="bench"):
+    validation = {"tests": list(validated)} if validated else None
+    return SimpleNamespace(plan=plan, source=source, validation=validation,
+                           path=lambda name, what: folder / name)
+
+
+def write_overlay(folder, number, columns):
+    (folder / "validation").mkdir(exist_ok=True)
+    t = np.arange(0.0, 2.0, 0.5)
+    data = {"time_s": t, **{name: t * k + 1.0 for k, name in enumerate(columns, start=1)}}
+    write_columns_csv(folder / "validation" / f"{number}.csv", data)  # as validate writes it
+    return t, data
+
+
+def no_simulation(*args, **kwargs):
+    raise AssertionError("simulated although the validation replayed the test")
+
+
+def test_a_validated_test_takes_the_validations_replays(plan, tmp_path, monkeypatch):
+    monkeypatch.setattr(campaign.simulator, "simulate", no_simulation)
+    t, data = write_overlay(tmp_path, 4, [
+        "freq_dev_measured_pu", "freq_dev_plan_pu", "freq_dev_extended_pu",
+        "freq_dev_classical_pu", "Sim_pelec_plan_pu", "Sim_pelec_classical_pu"])
+    curves = ModelCurves(fake_run(plan, tmp_path, validated=[4]))
+    sims = curves.closed_loop(plan.test(4))
+    assert set(sims) == {"model", "classical"}
+    assert set(sims["model"].signals) == {"freq_dev", "Sim_pelec"}
+    assert_array_equal(sims["model"].time_s, t)
+    assert_array_equal(sims["model"].signals["freq_dev"], data["freq_dev_plan_pu"])
+    assert_array_equal(sims["classical"].signals["Sim_pelec"], data["Sim_pelec_classical_pu"])
+    assert curves.closed_loop(plan.test(4)) is sims  # read once
+
+
+def test_a_test_the_validation_left_out_is_simulated(plan, tmp_path, monkeypatch):
+    seen = []
+
+    def simulate(plan_, test, turbine_model=None):
+        seen.append((test.number, turbine_model))
+        return SimpleNamespace(time_s=np.zeros(2), signals={"freq_dev": np.ones(2)})
+
+    monkeypatch.setattr(campaign.simulator, "simulate", simulate)
+    write_overlay(tmp_path, 4, ["freq_dev_plan_pu"])
+    bench = ModelCurves(fake_run(plan, tmp_path, validated=[4]))
+    assert set(bench.closed_loop(plan.test(6))) == {"model", "classical"}
+    assert seen == [(6, None), (6, "ieee")]
+    # a validated test whose overlay file is missing is simulated too
+    (tmp_path / "validation" / "4.csv").unlink()
+    assert set(ModelCurves(fake_run(plan, tmp_path, validated=[4])).closed_loop(
+        plan.test(4))) == {"model", "classical"}
+    # a simulation run is compared with the classical model only
+    seen.clear()
+    assert set(ModelCurves(fake_run(plan, tmp_path, source="sim")).closed_loop(
+        plan.test(6))) == {"classical"}
+    assert seen == [(6, "ieee")]
+
+
+def overlay_labels(plan, folder, columns, monkeypatch):
+    """The legends of Test #4's 'mechanical power and load' figure with an overlay."""
+    monkeypatch.setattr(campaign.simulator, "simulate", no_simulation)
+    write_overlay(folder, 4, columns)
+    run = fake_run(plan, folder, validated=[4])
+    t = np.linspace(0.0, 2.0, 5)
+    trace = SimpleNamespace(time_s=t, signals={"Sim_pmec": t, "Sim_pelec": t}, fs_hz=2.0)
+    figures = FigureList()
+    jobs = figures_of_test(figures, run, plan.test(4), {"figures": {}}, trace, {4},
+                        ModelCurves(run))
+    job = next(j for j in jobs if j.id == "fig-t4-overlay-power")
+    return [s.label for s in job.make.args[0]]
+
+
+def test_the_closed_loop_figures_draw_what_the_validation_replayed(plan, tmp_path,
+                                                                    monkeypatch):
+    labels = overlay_labels(plan, tmp_path, ["Sim_pelec_plan_pu", "Sim_pelec_classical_pu"],
+                            monkeypatch)
+    # the validation's overlays hold no Sim_pmec: no model curve of it, rather than one of
+    # another simulation
+    assert labels == ["Test mechanical power", "Test load", "Plan's model load",
+                      "Classical model load"]
+    labels = overlay_labels(plan, tmp_path, ["Sim_pmec_plan_pu", "Sim_pmec_classical_pu",
+                                             "Sim_pelec_plan_pu", "Sim_pelec_classical_pu"],
+                            monkeypatch)
+    assert labels == ["Test mechanical power", "Plan's model mechanical power",
+                      "Classical model mechanical power", "Test load", "Plan's model load",
+                      "Classical model load"]
