@@ -160,3 +160,17 @@ def test_the_closed_loop_figures_draw_what_the_validation_replayed(plan, tmp_pat
     assert labels == ["Test mechanical power", "Plan's model mechanical power",
                       "Classical model mechanical power", "Test load", "Plan's model load",
                       "Classical model load"]
+
+
+def test_every_extension_switched_on_adds_its_settings_rows(plan):
+    from campaign.model.extensions import REGISTRY
+
+    off = settings_rows(plan)
+    for e in REGISTRY:
+        on = plan.model_copy(update={"extensions": plan.extensions.model_copy(
+            update={e.key: e.on})})
+        rows = settings_rows(on)
+        added = [r for table in rows.values() for r in table
+                 if r not in [x for t in off.values() for x in t]]
+        assert added == e.settings(e.on, plan), e.key
+        assert all(len(r) == 3 and r[1] for r in added), e.key

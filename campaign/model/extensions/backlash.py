@@ -34,7 +34,7 @@ EXTENSION = Extension(
     initial_state=lambda packed, k: np.array([k.stroke_pu]),
     neutral=0.0,
     on=0.01,
-    settings=lambda v, plan: [("Linkage backlash", f"{100 * v:g} % stroke")],
+    settings=lambda v, plan: [("Linkage backlash", f"{v:g}", "pu")],
     linear=IGNORED,
     describe="lost motion between the servomotor and the gates: the gates move only when pushed",
 )

@@ -111,8 +111,10 @@ class Extension:
         A value of its key that leaves the baseline model exactly as it is, and one that
         changes the traces (for the generic tests).
     settings : callable
-        ``settings(value, plan) -> list of (setting, value text)``: its rows of the report's
-        settings table when it is on.
+        ``settings(value, plan) -> list of (setting, value text, unit)``: its rows of the
+        report's settings tables when it is on (the servomotor's table for the points
+        ``servo_command`` and ``gate_to_water``, the governor's for ``governor_frequency``,
+        a table of model extensions for the others).
     linear : dict or str
         ``{"governor_frequency": tf, ...}`` with ``tf(value) -> (num, den)`` in s, or
         :data:`IGNORED`.

@@ -107,8 +107,8 @@ EXTENSION = Extension(
     initial_state=initial_state,
     neutral=None,
     on=ElasticWaterColumn(wave_travel_time_s=0.5, segments=10),
-    settings=lambda v, plan: [("Elastic water column", f"wave travel time {v.wave_travel_time_s:g}"
-                                                       f" s, {v.segments} segments")],
+    settings=lambda v, plan: [("Penstock wave travel time Te", f"{v.wave_travel_time_s:g}", "s"),
+                              ("Penstock segments", f"{v.segments}", "")],
     linear=IGNORED,
     check=check,
     describe="the penstock's elasticity: pressure waves of travel time Te",

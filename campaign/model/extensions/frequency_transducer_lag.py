@@ -38,7 +38,7 @@ EXTENSION = Extension(
     initial_state=lambda packed, k: np.zeros(1),
     neutral=0.0,
     on=0.5,
-    settings=lambda v, plan: [("Frequency transducer, extra lag", f"{v:g} s")],
+    settings=lambda v, plan: [("Frequency transducer, extra lag", f"{v:g}", "s")],
     linear={"governor_frequency": _tf},
     describe="a first-order lag of the frequency measurement into the governor",
 )

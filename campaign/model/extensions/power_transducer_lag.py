@@ -38,7 +38,7 @@ EXTENSION = Extension(
     initial_state=lambda packed, k: np.array([k.power_pu]),
     neutral=0.0,
     on=0.5,
-    settings=lambda v, plan: [("Power transducer, extra lag", f"{v:g} s")],
+    settings=lambda v, plan: [("Power transducer, extra lag", f"{v:g}", "s")],
     linear={"measured_power": _tf},
     describe="a first-order lag of the power measurement (recorded and fed back)",
 )

@@ -46,7 +46,7 @@ EXTENSION = Extension(
     initial_state=initial_state,
     neutral=0.0,
     on=0.2,
-    settings=lambda v, plan: [("Servomotor dead time", f"{v:g} s")],
+    settings=lambda v, plan: [("Dead time", f"{v:g}", "s")],
     linear=IGNORED,
     describe="a pure delay of the PID output before the servomotor",
 )

@@ -116,9 +116,11 @@ def check(value, plan):
 
 def _settings(v, plan):
     u = plan.unit
-    return [("Surge tank", f"tunnel Tw {tunnel_water_starting_time_s(v, u):.3g} s, filling time "
-             f"{tank_filling_time_s(v.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s):.4g} s, "
-             f"tunnel loss {v.tunnel_head_loss_m:g} m")]
+    filling = tank_filling_time_s(v.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s)
+    return [("Headrace tunnel water starting time", f"{tunnel_water_starting_time_s(v, u):.3g}",
+             "s"),
+            ("Surge chamber filling time", f"{filling:.4g}", "s"),
+            ("Tunnel head loss at rated flow", f"{v.tunnel_head_loss_m:g}", "m")]
 
 
 EXTENSION = Extension(

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...model.extensions import REGISTRY
 from .figure_list import FigureList
 
 Row = tuple[str, str, str]
@@ -18,9 +19,10 @@ def settings_rows(plan) -> dict[str, list[Row]]:
     Figure 5) and ``'servo'`` (the gate servomotor chain of Figure 6), each row (setting,
     value, unit).
 
-    The model extensions that the plan switches on (``plan.extensions``; today the
-    servomotor's dead time and the linkage backlash) add their rows to the servomotor's
-    table; an extension that is off adds none.
+    The model extensions that the plan switches on add their own rows
+    (:attr:`campaign.model.extensions.Extension.settings`): to the servomotor's table, the
+    governor's, or a third table ``'extensions'`` (the conduits, the measured power); an
+    extension that is off adds none.
     """
     gov, servo = plan.governor, plan.servo
     governor = [
@@ -43,12 +45,17 @@ def settings_rows(plan) -> dict[str, list[Row]]:
         ("Maximum closing speed", f"{servo.closing_rate_pu_per_s:g}", "pu/s"),
         ("Position limits", f"{servo.position_min_pu:g} … {servo.position_max_pu:g}", "pu"),
     ]
-    ext = plan.extensions
-    if ext.servo_dead_time_s:
-        servo_rows.append(("Dead time", f"{ext.servo_dead_time_s:g}", "s"))
-    if ext.backlash_pu:
-        servo_rows.append(("Linkage backlash", f"{ext.backlash_pu:g}", "pu"))
-    return {"governor": governor, "servo": servo_rows}
+    others = []
+    tables = {"servo_command": servo_rows, "gate_to_water": servo_rows,
+              "governor_frequency": governor}
+    for e in REGISTRY:
+        value = getattr(plan.extensions, e.key)
+        if e.is_on(value):
+            tables.get(e.point, others).extend(e.settings(value, plan))
+    rows = {"governor": governor, "servo": servo_rows}
+    if others:
+        rows["extensions"] = others
+    return rows
 
 
 def pss_settings(plan) -> dict | None:
