@@ -129,6 +129,10 @@ CASES = (
            {"flow_gain": ("abs", 0.02), "power_gain": ("abs", 0.01)},
            "the issue's figure (power gain 0.95); the steady changes of Tests #1 and #4 fix "
            "the power to 1 % and the flow (through the power feedback's gate) to 2 %"),
+    Hidden("frequency_measurement_delay", {"delay_s": 0.15}, (),
+           {"delay_s": ("abs", 0.03)},
+           "a digital governor's measurement over a few periods; the PID output's start after "
+           "the injected steps gives it"),
 )
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 from . import (
     backlash,
     elastic_water_column,
+    frequency_measurement_delay,
     frequency_transducer_lag,
     power_transducer_lag,
     servo_dead_time,
@@ -27,6 +28,7 @@ REGISTRY: tuple[Extension, ...] = (
     tailwater_rise.EXTENSION,
     power_transducer_lag.EXTENSION,
     frequency_transducer_lag.EXTENSION,
+    frequency_measurement_delay.EXTENSION,
 )
 """Every model extension, in the plan's order; within a point of the loop, in this order."""
 

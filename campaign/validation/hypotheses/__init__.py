@@ -14,6 +14,7 @@ from . import (
     closing_rate_limit,
     elastic_water_column,
     frequency_dead_band,
+    frequency_measurement_delay,
     opening_rate_limit,
     power_transducer_lag,
     servo_dead_time,
@@ -37,6 +38,7 @@ LIBRARY: tuple[Hypothesis, ...] = (
     tailwater_rise.HYPOTHESIS,
     power_transducer_lag.HYPOTHESIS,
     turbine_characteristic.HYPOTHESIS,
+    frequency_measurement_delay.HYPOTHESIS,
 )
 """Every hypothesis the diagnosis tries, in order."""
 
