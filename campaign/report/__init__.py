@@ -1,9 +1,10 @@
 """The report: a run folder into a PDF, and the daily planning of a plan.
 
-Rendered in steps: the context from the run's results (:mod:`.context`), the figures
-(:mod:`.figures`, :mod:`.diagrams`, one house style in :mod:`.style`), the HTML from jinja2
-templates (``campaign.templates``, or a user's folder in front of them), the PDF through
-weasyprint (:mod:`.render`). The engineer's discussion lives in the run folder
+Rendered in steps: the context from the run's results (:mod:`.context`, built chapter by
+chapter in :mod:`.chapters`), the figures of its figure list (:mod:`.figures`,
+:mod:`.diagrams`, one house style in :mod:`.style`), the HTML from jinja2 templates
+(``campaign.templates``, or a user's folder in front of them), the PDF through weasyprint
+(:mod:`.render`). The engineer's discussion lives in the run folder
 (:mod:`.discussion`).
 """
 

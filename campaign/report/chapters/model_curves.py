@@ -1,6 +1,7 @@
-"""The model's curves the report draws beside the records: the off-line simulations of the
-closed loop tests (Figures 18-20), the validation's overlays, and the mechanical power
-estimated from the gate (Figures 14 and 17).
+"""The model's curves the report draws beside the records: the plan's and the classical
+model's of the closed loop tests (Figures 18-20), which are the validation's replays where
+the run folder has them and simulations otherwise; the validation's overlays; and the
+mechanical power estimated from the gate (Figures 14 and 17).
 """
 
 from __future__ import annotations
