@@ -102,16 +102,25 @@ def delay_line(buffer, write_index, value, delay_steps):
     float
         The input ``delay_steps`` steps ago.
     """
-    n = buffer.shape[0]
-    buffer[write_index] = value
+    return delay_ring(buffer, 0, buffer.shape[0], write_index, value, delay_steps)
+
+
+@compiled
+def delay_ring(array, first, length, write_index, value, delay_steps):
+    """:func:`delay_line` on the ring buffer ``array[first:first + length]``, in place.
+
+    The simulator's loop keeps a ring inside an extension's state array this way, without
+    taking a view of it at every step.
+    """
+    array[first + write_index] = value
     if delay_steps <= 0.0:
         return value
     whole = int(delay_steps)
     frac = delay_steps - whole
     i0 = write_index - whole
     if i0 < 0:
-        i0 += n
+        i0 += length
     i1 = i0 - 1
     if i1 < 0:
-        i1 += n
-    return (1.0 - frac) * buffer[i0] + frac * buffer[i1]
+        i1 += length
+    return (1.0 - frac) * array[first + i0] + frac * array[first + i1]

@@ -207,6 +207,7 @@ def _register():
 
     for fn in MARKED:
         if not getattr(fn, "_campaign_registered", False):
+            # (inline="always", numba's own inlining, made the loop a third slower)
             register_jitable(fn)
             fn._campaign_registered = True
 

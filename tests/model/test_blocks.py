@@ -120,3 +120,19 @@ def test_delay_line_fractional_delay_interpolates():
 def test_delay_line_zero_delay_passes_through():
     out = _run_delay(0.0, [1.0, 2.0, 3.0], 3)
     assert_allclose(out, [1.0, 2.0, 3.0])
+
+
+def test_delay_ring_inside_a_larger_array_equals_delay_line():
+    from campaign.model.blocks import delay_ring
+
+    buf = np.zeros(6)
+    arr = np.full(9, 7.0)
+    arr[2:8] = 0.0
+    w = 0
+    for k in range(20):
+        x = float(k * k)
+        a = delay_line(buf, w, x, 2.5)
+        b = delay_ring(arr, 2, 6, w, x, 2.5)
+        assert a == b
+        w = (w + 1) % 6
+    assert arr[0] == arr[1] == arr[8] == 7.0  # outside the ring: untouched

@@ -63,22 +63,24 @@ def output(q, s, qg):
 
 @compiled
 def advance(q, s, dt, h_in, qg):
-    """One step of the segments' flows and heads; the inlet flow after it."""
+    """One step of the segments' flows ``s[:n]`` and heads ``s[n:]``; the inlet flow after it."""
     n = int(q[NSEG])
-    qn = s[:n]
-    hn = s[n:]
+    l_seg = q[L_SEG]
+    c_seg = q[C_SEG]
+    phi_seg = q[PHI_SEG]
     for i in range(n):
-        hu = h_in if i == 0 else hn[i - 1]
-        qn[i] += dt / q[L_SEG] * (hu - hn[i] - q[PHI_SEG] * qn[i] * abs(qn[i]))
+        hu = h_in if i == 0 else s[n + i - 1]
+        s[i] += dt / l_seg * (hu - s[n + i] - phi_seg * s[i] * abs(s[i]))
     for i in range(n - 1):
-        hn[i] += dt / q[C_SEG] * (qn[i] - qn[i + 1])
+        s[n + i] += dt / c_seg * (s[i] - s[i + 1])
     # turbine node, half a segment's storage, linearly implicit
-    hl = hn[n - 1] if hn[n - 1] > 1e-9 else 1e-9
+    last = s[2 * n - 1]
+    hl = last if last > 1e-9 else 1e-9
     sq = np.sqrt(hl)
-    fh = (qn[n - 1] - qg * sq) / (0.5 * q[C_SEG])
-    dfh = -qg / (2.0 * sq * 0.5 * q[C_SEG])
-    hn[n - 1] = hl + dt * fh / (1.0 - dt * dfh)
-    return qn[0]
+    fh = (s[n - 1] - qg * sq) / (0.5 * c_seg)
+    dfh = -qg / (2.0 * sq * 0.5 * c_seg)
+    s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+    return s[0]
 
 
 def check(value, plan):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from ..blocks import delay_line
+from ..blocks import delay_ring
 from ..jit import compiled
 from .base import IGNORED, Extension
 
@@ -25,11 +25,11 @@ def initial_state(packed, k):
 @compiled
 def step(q, s, dt, f):
     """The frequency ``q[DELAY_STEPS]`` steps ago; ``s`` is [write index, ring buffer]."""
-    buf = s[1:]
+    n = s.shape[0] - 1
     widx = int(s[0])
-    y = delay_line(buf, widx, f, q[DELAY_STEPS])
+    y = delay_ring(s, 1, n, widx, f, q[DELAY_STEPS])
     widx += 1
-    if widx == buf.shape[0]:
+    if widx == n:
         widx = 0
     s[0] = widx
     return y

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from ..blocks import delay_line
+from ..blocks import delay_ring
 from ..jit import compiled
 from .base import IGNORED, Extension
 
@@ -24,11 +24,11 @@ def initial_state(packed, k):
 @compiled
 def step(q, s, dt, u):
     """The command ``q[DEAD_STEPS]`` steps ago; ``s`` is [write index, ring buffer]."""
-    buf = s[1:]
+    n = s.shape[0] - 1
     widx = int(s[0])
-    y = delay_line(buf, widx, u, q[DEAD_STEPS])
+    y = delay_ring(s, 1, n, widx, u, q[DEAD_STEPS])
     widx += 1
-    if widx == buf.shape[0]:
+    if widx == n:
         widx = 0
     s[0] = widx
     return y

@@ -82,8 +82,12 @@ def step(q, s, dt, h):
 @compiled
 def advance(q, s, dt, q_in, q_t):
     if q[ON] > 0.0:
-        s[0] += dt / q[TW_TUN] * (q[HG] - s[1] - q[PHI_TUN] * s[0] * abs(s[0]))
-        s[1] += dt / q[CS] * (s[0] - q_in)
+        q_tun = s[0]
+        h_tank = s[1]
+        q_tun += dt / q[TW_TUN] * (q[HG] - h_tank - q[PHI_TUN] * q_tun * abs(q_tun))
+        h_tank += dt / q[CS] * (q_tun - q_in)
+        s[0] = q_tun
+        s[1] = h_tank
 
 
 def check(value, plan):
