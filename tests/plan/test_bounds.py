@@ -48,6 +48,13 @@ def rich_plan(table: bool = False) -> dict:
                        "tunnel_head_loss_m": 0.5},
         "tailwater_rise": {"rise_m_per_m3s": 0.005, "lag_s": 10},
     }
+    # any other extension of the registry at its "on" value
+    from campaign.model.extensions import REGISTRY
+
+    for e in REGISTRY:
+        if e.key not in data["extensions"]:
+            on = e.on.model_dump() if hasattr(e.on, "model_dump") else e.on
+            data["extensions"][e.key] = on
     data["servo"]["valve_characteristic"] = {"opening_pu": [-1.0, 0.0, 1.0],
                                              "speed_pu_per_s": [-1.0, 0.0, 1.0]}
     data["steady_state"].update(powers_mw=[50, 80], gross_head_m=61)
