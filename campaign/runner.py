@@ -22,9 +22,14 @@ from .errors import RunError, SimulationError
 from .plan import Plan, load_plan
 from .progress import Progress, no_progress
 from .run_folder import default_run_folder  # noqa: F401  (part of the runner's interface)
-from .simulator import SimulationResult, bases, simulate
+from .signals import BY_NAME, per_unit_bases
+from .simulator import SimulationResult, simulate
 
 PACKAGES = ("numpy", "scipy", "pandas", "numba", "pydantic", "PyYAML", "typer")
+MEASURED_INITIAL = (("TU_pelec", "power_mw"), ("gate", "stroke_pct"), ("head", "net_head_m"),
+                    ("flow", "flow_m3s"))
+"""A bench test's initial conditions as measured: (signal, the manifest's key in the signal's
+engineering unit)."""
 
 
 @dataclass(frozen=True)
@@ -304,12 +309,10 @@ def _initial_conditions(plan: Plan, number: int, trace) -> dict:
     if not hasattr(trace, "initial"):
         u = plan.unit
         measured = {}
-        for name, key, scale in (("TU_pelec", "power_mw", u.rated_turbine_power_mw),
-                                 ("gate", "stroke_pct", 100.0), ("head", "net_head_m",
-                                 u.rated_net_head_m), ("flow", "flow_m3s", u.rated_flow_m3s)):
+        for name, key in MEASURED_INITIAL:
             if name in trace.signals:
                 lv = levels(trace.time_s, trace.signals[name], plan.test(number).start_s)
-                measured[key] = lv.initial * scale
+                measured[key] = lv.initial * BY_NAME[name].per_pu(u)
         out["measured"] = measured
     return out
 
@@ -368,7 +371,7 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
             "input_folder": mirror,
             "results_sha256": rf.sha256_file(tmp / rf.RESULTS),
             "versions": _versions(),
-            "per_unit_bases": bases(plan),
+            "per_unit_bases": per_unit_bases(plan),
             "simulation": plan.simulation.model_dump(),
             "tests": entries,
             "skipped": [{"number": n, "reason": "no recording in the plan"}

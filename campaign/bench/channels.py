@@ -21,20 +21,13 @@ import pandas as pd
 
 from ..errors import RecordingError
 from ..plan.schema import Channel, Plan, Test
+from ..signals import NAMES, recorded_units
 from .align import find_departure, plan_grid, resample
 from .recording import RawRecording, read_recording
 
-POWER_SIGNALS = ("TU_pelec", "TU_pmec", "Sim_pmec", "Sim_pelec", "pmec")
-ALLOWED_UNITS: dict[str, tuple[str, ...]] = {
-    **dict.fromkeys(POWER_SIGNALS, ("MW", "pu", "%")),
-    "freq_dev": ("pu", "Hz", "mHz", "%"),
-    "gate": ("mm", "%", "pu"),
-    "pid_out": ("mm", "%", "pu"),
-    "head": ("m", "pu", "%"),
-    "flow": ("m3/s", "pu", "%"),
-    "pss_dv": ("pu", "%"),
-}
-"""The units each signal may be recorded in (converted to its per-unit base)."""
+ALLOWED_UNITS: dict[str, tuple[str, ...]] = {name: recorded_units(name) for name in NAMES}
+"""The units each signal may be recorded in (converted to its per-unit base): its base's
+(:attr:`campaign.signals.Base.recorded_in`)."""
 
 _ALIASES = {
     "pu": "pu", "p.u.": "pu", "p.u": "pu", "pu.": "pu", "per unit": "pu", "perunit": "pu",

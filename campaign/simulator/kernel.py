@@ -28,6 +28,7 @@ from pathlib import Path
 
 from ..model.extensions import REGISTRY
 from ..model.extensions.base import POINTS
+from ..signals import NAMES
 from .loop import TEMPLATE
 
 MIN_GATE_FLOW_PU = 1e-3
@@ -84,8 +85,9 @@ for _i, _n in enumerate(SLOTS):
 # PSS band layout in the band array: per band [A_W, K, R1, A1, R2, A2]
 BAND_WIDTH = 6
 
-OUT = ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "Sim_pmec", "Sim_pelec",
-       "head", "flow", "pss_dv", "pmec")
+OUT = NAMES
+"""The recorded signals, the columns of ``out`` in the order the loop writes them
+(:data:`campaign.signals.TABLE`'s order)."""
 N_OUT = len(OUT)
 
 

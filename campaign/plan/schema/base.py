@@ -11,21 +11,11 @@ from typing import Annotated, Literal
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StringConstraints
 
 from ...analysis.scope import METRIC_SCOPE
+from ...signals import NAMES
 
-SIGNALS = (
-    "freq_dev",
-    "pid_out",
-    "gate",
-    "TU_pelec",
-    "TU_pmec",
-    "Sim_pmec",
-    "Sim_pelec",
-    "head",
-    "flow",
-    "pss_dv",
-    "pmec",
-)
-"""The simulator's and the bench's signals, by their bench names (units: pu)."""
+SIGNALS = NAMES
+"""The simulator's and the bench's signals, by their bench names (units: pu; the table of
+:mod:`campaign.signals`)."""
 
 METRICS = tuple(METRIC_SCOPE)
 """The metrics an anticipated result can check (:data:`campaign.analysis.results.METRICS`)."""
