@@ -53,9 +53,9 @@ def _versions() -> dict[str, str]:
 
 
 def write_trace(trace, path: Path) -> None:
-    """Write a test's trace as CSV: ``time_s`` and each signal with its unit suffix."""
-    frame = trace.to_pandas()
-    rf.write_columns_csv(path, {c: frame[c].to_numpy() for c in frame.columns})
+    """Write a test's trace as CSV: ``time_s`` and each signal with its unit suffix
+    (:meth:`campaign.trace.Trace.write_csv`)."""
+    trace.write_csv(path)
 
 
 def read_signal_file(plan_dir: Path, test) -> tuple:
@@ -156,7 +156,7 @@ def _analyse(plan: Plan, traces: dict, progress: Progress | None = None) -> dict
     for i, (number, tr) in enumerate(traces.items()):
         progress("Analysis", i, len(traces), f"#{number} {plan.test(number).title}")
         out[number] = analyse_test(plan, plan.test(number), tr.time_s, tr.signals,
-                                   getattr(tr, "stop_time_s", None))
+                                   tr.stop_time_s)
     progress("Analysis", len(traces), len(traces))
     return out
 
@@ -302,17 +302,15 @@ def _initial_conditions(plan: Plan, number: int, trace) -> dict:
     from .analysis.step import levels
     from .simulator import initial_conditions
 
-    initial = getattr(trace, "initial", None)
-    if initial is None:
-        initial, _ = initial_conditions(plan, plan.test(number))
+    simulated = isinstance(trace, SimulationResult)
+    initial = trace.initial if simulated else initial_conditions(plan, plan.test(number))[0]
     out = {"model": asdict(initial)}
-    if not hasattr(trace, "initial"):
-        u = plan.unit
+    if not simulated:
         measured = {}
         for name, key in MEASURED_INITIAL:
             if name in trace.signals:
                 lv = levels(trace.time_s, trace.signals[name], plan.test(number).start_s)
-                measured[key] = lv.initial * BY_NAME[name].per_pu(u)
+                measured[key] = lv.initial * BY_NAME[name].per_pu(plan.unit)
         out["measured"] = measured
     return out
 
@@ -348,8 +346,8 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
                 "sha256": rf.sha256_file(tdir / "trace.csv"),
                 "signals": sorted(trace.signals),
                 "initial_conditions": _initial_conditions(plan, number, trace),
-                "stop_time_s": getattr(trace, "stop_time_s", None),
-                "notes": list(getattr(trace, "notes", [])),
+                "stop_time_s": trace.stop_time_s,
+                "notes": list(trace.notes),
             })
         mirror, copies = rf.copy_inputs(tmp, plan_dir, inputs)
         from .analysis.characteristics import characteristics_summary

@@ -4,8 +4,8 @@
 :class:`campaign.plan.schema.Recording`), maps the file's channels to the model's signals,
 converts them to per unit on the plan's bases (those of :mod:`campaign.plan.schema`), puts
 the disturbance at the test's ``start_s`` and resamples everything onto the simulator's time
-grid, so that a :class:`BenchTrace` compares sample by sample with a
-:class:`~campaign.simulator.SimulationResult`.
+grid, so that a :class:`BenchTrace` (a :class:`~campaign.trace.Trace`) compares sample by
+sample with a :class:`~campaign.simulator.SimulationResult`.
 """
 
 from __future__ import annotations
@@ -13,15 +13,15 @@ from __future__ import annotations
 import difflib
 import hashlib
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..errors import RecordingError
 from ..plan.schema import Channel, Plan, Test
 from ..signals import NAMES, recorded_units
+from ..trace import Trace
 from .align import find_departure, plan_grid, resample
 from .recording import RawRecording, read_recording
 
@@ -100,9 +100,10 @@ def to_pu(plan: Plan, signal: str, unit: str, values: np.ndarray) -> np.ndarray:
     return _converter(plan, signal, unit)(np.asarray(values, dtype=float))
 
 
-@dataclass(frozen=True)
-class BenchTrace:
-    """One test as recorded on the bench, on the simulator's time grid.
+@dataclass(frozen=True, kw_only=True)
+class BenchTrace(Trace):
+    """One test as recorded on the bench, on the simulator's time grid: a
+    :class:`~campaign.trace.Trace` with where it was read from.
 
     Attributes
     ----------
@@ -125,23 +126,9 @@ class BenchTrace:
         How the file was read, aligned and converted.
     """
 
-    test_number: int
-    time_s: np.ndarray
-    signals: dict[str, np.ndarray]
-    start_s: float
     source: Path
     sha256: str
     disturbance_time_in_file_s: float
-    notes: list[str] = field(default_factory=list)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.signals[name]
-
-    def to_pandas(self) -> pd.DataFrame:
-        """The trace as a table: ``time_s`` and each signal with its unit (``gate_pu``...)."""
-        from ..simulator.core import trace_frame
-
-        return trace_frame(self.time_s, self.signals)
 
 
 def _sha256(raw: RawRecording) -> str:

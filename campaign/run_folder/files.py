@@ -1,5 +1,6 @@
 """The run folder's file names, and the small pieces every part uses: checksums, partial
-names and atomic writes, paths kept inside the folder, JSON read with its checks, CSV."""
+names and atomic writes, paths kept inside the folder, JSON read with its checks, CSV (the
+trace's writer, :func:`campaign.trace.write_columns_csv`)."""
 
 from __future__ import annotations
 
@@ -11,9 +12,8 @@ import re
 import shutil
 from pathlib import Path
 
-import numpy as np
-
 from ..errors import RunError
+from ..trace import write_columns_csv  # noqa: F401  (the run folder's CSV writer)
 
 MANIFEST = "manifest.json"
 PLAN_COPY = "plan.yaml"
@@ -124,14 +124,6 @@ def inside(folder: Path, name: str | os.PathLike, what: str) -> Path:
         raise RunError(f"{folder / MANIFEST}: {what}: {text!r} leaves the run folder; a run "
                        "folder names only its own files")
     return resolved
-
-
-def write_columns_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
-    """Write equal-length columns of numbers as CSV: a header of their names, then each row
-    to 7 significant digits (numpy's writer: four times faster than pandas' for this)."""
-    names = list(columns)
-    table = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
-    np.savetxt(path, table, fmt="%.7g", delimiter=",", header=",".join(names), comments="")
 
 
 def read_json(path: Path) -> dict:

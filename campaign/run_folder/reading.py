@@ -5,9 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from ..errors import CampaignError, RunError
+from ..trace import Trace, read_trace
 from .checks import _check_manifest, _check_results, _check_validation
 from .files import (
     INPUTS,
@@ -20,51 +19,6 @@ from .files import (
     read_json,
     sha256_file,
 )
-
-
-@dataclass
-class Trace:
-    """One test's record read back: time [s] and the signals present, per unit."""
-
-    time_s: np.ndarray
-    signals: dict[str, np.ndarray]
-
-    def get(self, name):
-        return self.signals.get(name)
-
-    @property
-    def fs_hz(self) -> float:
-        return 1.0 / float(np.median(np.diff(self.time_s)))
-
-
-def read_trace(path: Path) -> Trace:
-    """Read a ``trace.csv``: ``time_s`` and ``<signal>_pu`` columns of numbers.
-
-    Raises
-    ------
-    RunError
-        If the file is missing, not a table of numbers, or has no increasing ``time_s``.
-    """
-    import pandas as pd
-
-    try:
-        table = pd.read_csv(path)
-    except FileNotFoundError:
-        raise RunError(f"{path}: no such trace (the run folder is incomplete)") from None
-    except (OSError, ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
-        raise RunError(f"{path}: cannot read the trace ({' '.join(str(exc).split())})") from None
-    if "time_s" not in table.columns or len(table) < 2:
-        raise RunError(f"{path}: expected a time_s column and at least 2 rows")
-    columns = ["time_s"] + [c for c in table.columns if str(c).endswith("_pu")]
-    try:
-        values = {c: table[c].to_numpy(dtype=float) for c in columns}
-    except (ValueError, TypeError):
-        bad = next(c for c in columns if not pd.api.types.is_numeric_dtype(table[c]))
-        raise RunError(f"{path}: column {bad!r} holds text; expected numbers") from None
-    t = values.pop("time_s")
-    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise RunError(f"{path}: time_s must be finite and increasing")
-    return Trace(t, {c[:-3]: v for c, v in values.items()})
 
 
 @dataclass
@@ -124,7 +78,8 @@ class RunFolder:
                                "the run folder is incomplete")
             path = self.path(e["trace"], f"tests[#{number}].trace")
             self._check(path, e.get("sha256"), f"the trace of test #{number}")
-            self._traces[number] = read_trace(path)
+            self._traces[number] = read_trace(path, start_s=self.plan.test(number).start_s,
+                                              test_number=number)
         return self._traces[number]
 
     def _check(self, path: Path, sha: str | None, what: str) -> None:

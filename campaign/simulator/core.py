@@ -7,10 +7,9 @@ The one entry point is :func:`simulate`; it returns a :class:`SimulationResult` 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from ..errors import SimulationError
 from ..model.blocks import lag_gain
@@ -20,29 +19,22 @@ from ..model.hydraulics import head_loss_coefficient_pu
 from ..model.steady_state import InitialConditions, OperatingState, initial_conditions
 from ..model.turbine import characteristics_from_plan
 from ..plan.schema import Plan, Test
+from ..trace import Trace
 from . import disturbances as dist
 from .kernel import BAND_WIDTH, LAYOUT, N_OUT, N_PARAMS, OUT, SLOTS, P, run_kernel
 
 
-def trace_frame(time_s, signals: dict) -> pd.DataFrame:
-    """A trace as a table: ``time_s`` and each per-unit signal as ``<name>_pu``."""
-    data = {"time_s": time_s}
-    data.update({f"{k}_pu": v for k, v in signals.items()})
-    return pd.DataFrame(data)
-
-
-@dataclass(frozen=True)
-class SimulationResult:
-    """One simulated test.
+@dataclass(frozen=True, kw_only=True)
+class SimulationResult(Trace):
+    """One simulated test: a :class:`~campaign.trace.Trace` with the simulation's own facts.
 
     Attributes
     ----------
     time_s : ndarray
         Time from the start of the record [s]; the disturbance is at ``start_s``.
     signals : dict of ndarray
-        The bench's signals by name (``freq_dev``, ``pid_out``, ``gate``, ``TU_pelec``,
-        ``TU_pmec``, ``Sim_pmec``, ``Sim_pelec``, ``head``, ``flow``, ``pss_dv``, ``pmec``),
-        all per unit (bases in :data:`campaign.simulator.BASES`).
+        Every signal of :data:`campaign.signals.TABLE` by its bench name, per unit (bases in
+        :data:`campaign.signals.BASES`).
     start_s : float
         Time of the disturbance [s].
     initial : InitialConditions
@@ -50,24 +42,13 @@ class SimulationResult:
         When the closed-loop disturbance was stopped at a frequency limit [s].
     freq_dev_range_pu : (float, float)
         Lowest and highest simulated island frequency deviation [pu].
+    step_s : float
+        The integration step [s].
     """
 
-    test_number: int
-    time_s: np.ndarray
-    signals: dict[str, np.ndarray]
-    start_s: float
     initial: InitialConditions
-    stop_time_s: float | None = None
     freq_dev_range_pu: tuple[float, float] = (0.0, 0.0)
     step_s: float = 0.001
-    notes: list[str] = field(default_factory=list)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.signals[name]
-
-    def to_pandas(self) -> pd.DataFrame:
-        """The trace as a table: ``time_s`` and each signal with its unit (``gate_pu``...)."""
-        return trace_frame(self.time_s, self.signals)
 
 
 # ----------------------------------------------------------------- parameters

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..plan.schema import Plan
 from ..progress import Progress, no_progress
+from ..trace import Trace
 from . import hypotheses as hyp
 from .fit import (
     Dataset,
@@ -223,20 +224,13 @@ POWER_ACCURACY_PU = 0.002
 def _systematic(ds, plan, selected: dict, traces: dict, by_name: dict) -> dict:
     """Parameter changes when the alignment moves by half a sample and the initial power
     by the transducer's accuracy (added in quadrature to the fit's uncertainty)."""
-    from dataclasses import dataclass as _dc
-
-    @_dc(frozen=True)
-    class _Trace:
-        time_s: np.ndarray
-        signals: dict
-
     first = traces[ds.tests[0]]
     half = 0.5 * float(np.median(np.diff(first.time_s)))
-    shifted = {n: _Trace(tr.time_s, {k: np.interp(tr.time_s - half, tr.time_s, v)
-                                     for k, v in tr.signals.items()})
-               for n, tr in traces.items() if n in ds.tests}
-    offset = {n: _Trace(tr.time_s, {k: (v + POWER_ACCURACY_PU if k == "TU_pelec" else v)
+    shifted = {n: Trace(tr.time_s, {k: np.interp(tr.time_s - half, tr.time_s, v)
                                     for k, v in tr.signals.items()})
+               for n, tr in traces.items() if n in ds.tests}
+    offset = {n: Trace(tr.time_s, {k: (v + POWER_ACCURACY_PU if k == "TU_pelec" else v)
+                                   for k, v in tr.signals.items()})
               for n, tr in traces.items() if n in ds.tests}
     out = {name: {k: 0.0 for k in values} for name, values in selected.items()}
     for variant in (shifted, offset):
