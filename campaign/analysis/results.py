@@ -17,9 +17,10 @@ from dataclasses import asdict, dataclass, field, is_dataclass
 
 import numpy as np
 
+from ..procedures.registry import families
 from . import frequency as fr
 from . import step as st
-from .scope import POWER_SIGNALS, STEP_KINDS
+from .scope import POWER_SIGNALS, RESPONSE_SIGNALS, STEP_SIGNALS
 
 
 @dataclass
@@ -60,7 +61,7 @@ def _jsonable(x):
 def _step_family(t, s, test, plan, out, notes):
     start = test.start_s
     figures = {}
-    for name in ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "pmec", "Sim_pelec"):
+    for name in STEP_SIGNALS:
         if name in s:
             figures[name] = st.step_figures(t, s[name], start)
     out["step"] = figures
@@ -148,7 +149,7 @@ def _sweep_family(t, s, test, plan, out, notes):
     if "freq_dev" not in s:
         return
     error = -s["freq_dev"]  # responses against the frequency error, as the methodology reads them
-    for name in ("pid_out", "gate", "TU_pelec", "TU_pmec"):
+    for name in RESPONSE_SIGNALS:
         if name in s:
             fam[name] = fr.sweep_response(t, error, s[name], test.start_s, d.start_hz,
                                           d.end_hz, d.sweep_duration_s)
@@ -180,7 +181,7 @@ def _sinus_family(t, s, test, plan, out, notes):
     t_to = test.start_s + n_cycles * period
     fam = {}
     error = -s["freq_dev"]  # against the frequency error
-    for name in ("pid_out", "gate", "TU_pelec", "TU_pmec"):
+    for name in RESPONSE_SIGNALS:
         if name in s:
             fam[name] = fr.sinus_response(t, error, s[name], d.frequency_hz, t_from, t_to)
     out["sinus"] = fam
@@ -318,14 +319,15 @@ def analyse_test(plan, test, time_s, signals: dict, stop_time_s=None) -> TestAna
     a = TestAnalysis(test.number, kind, test.mode, test.start_s)
     out, notes = a.figures, a.observations
     out["levels"] = {k: st.levels(t, v, test.start_s) for k, v in s.items()}
-    if kind in STEP_KINDS:
+    have = families(kind, test.mode)  # the test's procedure's (campaign.procedures)
+    if "step" in have:
         _step_family(t, s, test, plan, out, notes)
         _droop_family(t, s, test, plan, out, notes)
-    if test.mode == "closed_loop":
+    if "closed_loop" in have:
         _closed_loop_family(t, s, test, plan, out, notes, stop_time_s)
-    if kind == "frequency_sweep":
+    if "sweep" in have:
         _sweep_family(t, s, test, plan, out, notes)
-    if kind == "sinus":
+    if "sinus" in have:
         _sinus_family(t, s, test, plan, out, notes)
     a._time, a._signals = t, s  # for the metrics; not serialised
     a.expectations = [judge(e, a) for e in test.anticipated]

@@ -1,36 +1,41 @@
 """Where each metric of the analysis can be computed: the tests' families and the signals.
 
 Kept apart from :mod:`campaign.analysis.results` (and its SciPy) so that the plan can check
-its anticipated results when it loads, at no cost: :func:`families` mirrors the dispatch of
-:func:`~campaign.analysis.results.analyse_test`, and :data:`METRIC_SCOPE` has one entry per
-metric of :data:`~campaign.analysis.results.METRICS`, in the same order.
+its anticipated results when it loads, at no cost: the families of a test are its procedure's
+(:func:`families`, :func:`campaign.procedures.families`), which
+:func:`~campaign.analysis.results.analyse_test` dispatches on, and :data:`METRIC_SCOPE` has one
+entry per metric of :data:`~campaign.analysis.results.METRICS`, in the same order. The signals
+named here are the table's (:mod:`campaign.signals`).
 """
 
 from __future__ import annotations
 
-STEP_KINDS = {"frequency_step", "frequency_ramp", "gate_ramp", "load_step", "file"}
-POWER_SIGNALS = ("TU_pelec", "TU_pmec", "pmec")
-STEP_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "pmec", "Sim_pelec")
+from ..signals import BY_NAME
+
+
+def _signals(*names: str) -> tuple[str, ...]:
+    unknown = [n for n in names if n not in BY_NAME]
+    if unknown:
+        raise ImportError(f"campaign.analysis.scope: unknown signals {unknown}")
+    return names
+
+
+POWER_SIGNALS = _signals("TU_pelec", "TU_pmec", "pmec")
+"""The powers whose water hammer is measured against the gate."""
+STEP_SIGNALS = _signals("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "pmec",
+                        "Sim_pelec")
 """The signals whose step figures a step-family test gets (``results._step_family``)."""
-RESPONSE_SIGNALS = ("pid_out", "gate", "TU_pelec", "TU_pmec")
+RESPONSE_SIGNALS = _signals("pid_out", "gate", "TU_pelec", "TU_pmec")
 """The outputs whose sinus response is measured."""
 
 
 def families(kind: str, mode: str) -> set[str]:
     """The families of figures :func:`~campaign.analysis.results.analyse_test` computes for a
-    test's disturbance kind and mode."""
-    out = {"any"}
-    if kind in STEP_KINDS:
-        out.add("step")
-        if kind != "gate_ramp":
-            out.add("droop")
-    if mode == "closed_loop":
-        out.add("closed_loop")
-    if kind == "frequency_sweep":
-        out.add("sweep")
-    if kind == "sinus":
-        out.add("sinus")
-    return out
+    test's disturbance kind and mode (:func:`campaign.procedures.families`)."""
+    # imported here: the plan's schema imports this module while it loads the procedures
+    from ..procedures.registry import families as of_procedure
+
+    return of_procedure(kind, mode)
 
 
 METRIC_SCOPE: dict[str, tuple[str, tuple[str, ...] | None, bool]] = {

@@ -20,8 +20,9 @@ its analysis needs, anticipated results the analysis can compute...).
 
 The models live in one module per part of the plan: :mod:`.unit` (the campaign and the unit),
 :mod:`.equipment` (governor, servomotor, island, grid, PSS, bench, simulation),
-:mod:`.extensions`, :mod:`.disturbances`, :mod:`.recording`, :mod:`.tests` and :mod:`.plan`,
-with what they share in :mod:`.base`. Every name is importable from here.
+:mod:`.extensions`, :mod:`.disturbances` (the procedures' sections, :mod:`campaign.procedures`),
+:mod:`.recording`, :mod:`.tests` and :mod:`.plan`, with what they share in :mod:`.base`. Every
+name is importable from here.
 """
 
 from .base import (
@@ -30,7 +31,6 @@ from .base import (
     MAX_RECORD_S,
     MAX_SAMPLES,
     MAX_STEPS,
-    METRICS,
     MIN_SAMPLES_AFTER,
     MIN_SAMPLES_BEFORE,
     MIN_SINUS_PERIODS,
@@ -74,7 +74,7 @@ from .equipment import (
 from .extensions import ElasticWaterColumn, Extensions, SurgeTank, TailwaterRise
 from .plan import Plan
 from .recording import Channel, ChannelUnit, Recording
-from .tests import Expectation, SteadyState, Test
+from .tests import METRICS, Expectation, SteadyState, Test
 from .unit import (
     CampaignInfo,
     Characteristics,

@@ -1,5 +1,8 @@
-"""What every section of the plan shares: the signals, the metrics, the limits a later
-command needs, the shared bounds, the strict base model and the checked texts."""
+"""What every section of the plan shares: the signals, the limits a later command needs,
+the shared bounds, the strict base model and the checked texts.
+
+It imports nothing of the plan's other sections, nor of the analysis: the procedures
+(:mod:`campaign.procedures`) build their sections on it."""
 
 from __future__ import annotations
 
@@ -10,15 +13,11 @@ from typing import Annotated, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StringConstraints
 
-from ...analysis.scope import METRIC_SCOPE
 from ...signals import NAMES
 
 SIGNALS = NAMES
 """The simulator's and the bench's signals, by their bench names (units: pu; the table of
 :mod:`campaign.signals`)."""
-
-METRICS = tuple(METRIC_SCOPE)
-"""The metrics an anticipated result can check (:data:`campaign.analysis.results.METRICS`)."""
 
 Feedback = Literal["gate", "pid_output", "power"]
 PositiveFloat = Annotated[float, Field(gt=0)]

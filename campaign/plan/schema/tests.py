@@ -8,7 +8,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from ...analysis.scope import METRIC_SCOPE, families
+from ...analysis.scope import METRIC_SCOPE
+from ...procedures.registry import BY_KIND, families
 from .base import (
     _FIGURE,
     _HEAD_M,
@@ -17,7 +18,6 @@ from .base import (
     MAX_RECORD_S,
     MAX_SAMPLES,
     MAX_STEPS,
-    METRICS,
     MIN_SAMPLES_AFTER,
     MIN_SAMPLES_BEFORE,
     MIN_SINUS_PERIODS,
@@ -31,6 +31,9 @@ from .base import (
 from .disturbances import CLOSED_LOOP_KINDS, OPEN_LOOP_KINDS, Disturbance, OperatingPoint, Panel
 from .equipment import GovernorOverride
 from .recording import Recording
+
+METRICS = tuple(METRIC_SCOPE)
+"""The metrics an anticipated result can check (:data:`campaign.analysis.results.METRICS`)."""
 
 _FAMILY_TESTS = {
     "any": "any test",
@@ -155,8 +158,8 @@ class Test(_Model):
                 f"disturbance.kind: {kind!r} is an open-loop disturbance but the test's mode is "
                 f"closed_loop; expected mode open_loop, or one of {', '.join(sorted(CLOSED_LOOP_KINDS))}"
             )
-        if kind == "file":
-            want = "closed_loop" if self.disturbance.target == "load" else "open_loop"
+        if kind == "file":  # the mode of what it drives
+            want = BY_KIND[kind].drive(self.disturbance).mode
             if self.mode != want:
                 raise ValueError(
                     f"disturbance.target: a file signal driving {self.disturbance.target} needs "

@@ -1,0 +1,61 @@
+"""A signal from a file: a recorded or computed disturbance that drives the injected
+frequency, the gate set point or the island load (the file's ``target``)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from ..plan.schema.base import Name, RelativePath, _Model
+from .base import REPLAY_FREQUENCY, REPLAY_LOAD, Procedure
+
+
+class SignalFile(_Model):
+    """A disturbance signal read from a file (CSV with a time column and a value column)."""
+
+    kind: Literal["file"]
+    target: Literal["frequency", "load", "gate"] = Field(
+        description="What the signal drives: injected frequency, island load or gate set point."
+    )
+    path: RelativePath = Field(description="CSV file, relative to the plan's folder.")
+    time_column: Name = Field("time_s", description="Time column [s], from the disturbance.")
+    value_column: Name = Field(description="Value column [pu].")
+
+
+def _drives(d) -> str:
+    return d.target
+
+
+def _replay(d):
+    # A file driving the gate is replayed from the recorded frequency deviation, as every
+    # open-loop test but a gate ramp is, not from the recorded stroke as a gate ramp is: kept
+    # as the validation has always done it.
+    return REPLAY_LOAD if d.target == "load" else REPLAY_FREQUENCY
+
+
+def _amplitude(d) -> str:
+    return f"{d.target}: {d.value_column}"
+
+
+def _describe(d, unit) -> str:
+    return f"Signal {d.value_column!r} of {d.path} driving the {d.target}"
+
+
+PROCEDURE = Procedure(
+    kind="file",
+    schema=SignalFile,
+    words="signal from a file",
+    label="from file",
+    panel="File",
+    drives=_drives,
+    code=None,  # its samples come with the simulation (campaign.runner.read_signal_file)
+    pack=None,
+    replay=_replay,
+    # analysed as a step (its levels before and after), but not read by the hypotheses as a
+    # step's evidence: its shape is the file's
+    families=("step", "droop"),
+    step_evidence=False,
+    amplitude=_amplitude,
+    describe=_describe,
+)
