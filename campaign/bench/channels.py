@@ -20,6 +20,7 @@ import numpy as np
 
 from ..errors import RecordingError
 from ..plan.schema import Channel, Plan, Test
+from ..procedures import drive
 from ..signals import NAMES, recorded_units
 from ..trace import Trace
 from .align import find_departure, plan_grid, resample
@@ -146,13 +147,9 @@ def _sha256(raw: RawRecording) -> str:
 
 
 def injected_signal(test: Test) -> str:
-    """The signal that carries a test's disturbance: where to find its instant."""
-    d = test.disturbance
-    if d.kind == "gate_ramp":
-        return "gate"
-    if d.kind == "file":
-        return {"frequency": "freq_dev", "gate": "gate", "load": "Sim_pelec"}[d.target]
-    return "Sim_pelec" if test.mode == "closed_loop" else "freq_dev"
+    """The signal that carries a test's disturbance: where to find its instant (that of what
+    it drives, :attr:`campaign.procedures.Drive.injected`)."""
+    return drive(test.disturbance).injected
 
 
 def _channel_values(path: Path, raw: RawRecording, plan: Plan, signal: str, ch: Channel,

@@ -10,27 +10,19 @@ import typer
 from rich.console import Console
 
 from ..errors import CampaignError, SimulationError
+from ..procedures import PROCEDURES, procedure
 from .outcome import _outcome
 from .output import Col, _emit_json, _plural, _print, _report_json, console, fit_table
 from .progress import ProgressLine
 
-DISTURBANCE_LABELS = {
-    "frequency_step": "freq. step", "frequency_ramp": "freq. ramp",
-    "frequency_sweep": "freq. sweep", "sinus": "freq. sinus", "gate_ramp": "gate ramp",
-    "load_step": "load step", "file": "from file",
-}
+DISTURBANCE_LABELS = {p.kind: p.label for p in PROCEDURES}
+"""Each kind of disturbance in a few characters (its procedure's label)."""
 
 
 def amplitude_text(disturbance) -> str:
-    """A disturbance's size in a few characters: ``-0.005 pu``, ``+0.001 pu/s``, ``±0.005 pu``."""
-    d = disturbance
-    if d.kind in ("frequency_step", "load_step"):
-        return f"{d.amplitude_pu:+g} pu"
-    if d.kind in ("frequency_ramp", "gate_ramp"):
-        return f"{d.rate_pu_per_s:+g} pu/s"
-    if d.kind in ("frequency_sweep", "sinus"):
-        return f"±{d.crest_pu:g} pu"
-    return f"{d.target}: {d.value_column}"
+    """A disturbance's size in a few characters: ``-0.005 pu``, ``+0.001 pu/s``, ``±0.005 pu``
+    (its procedure's)."""
+    return procedure(disturbance).amplitude(disturbance)
 
 
 def plan_summary(plan_path: Path) -> dict:

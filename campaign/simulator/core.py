@@ -19,6 +19,7 @@ from ..model.hydraulics import head_loss_coefficient_pu
 from ..model.steady_state import InitialConditions, OperatingState, initial_conditions
 from ..model.turbine import characteristics_from_plan
 from ..plan.schema import Plan, Test
+from ..procedures import drive
 from ..trace import Trace
 from . import disturbances as dist
 from .kernel import BAND_WIDTH, LAYOUT, N_OUT, N_PARAMS, OUT, SLOTS, P, run_kernel
@@ -137,9 +138,8 @@ def build_setup(plan: Plan, test: Test, turbine_model: str | None = None) -> _Se
 
     p = np.full(N_PARAMS, np.nan)  # every slot is filled below, or it is an error
     p[P.DT] = dt
-    kind = test.disturbance.kind
-    gate_control = kind == "gate_ramp" or (kind == "file" and test.disturbance.target == "gate")
-    p[P.MODE] = 2 if test.mode == "closed_loop" else (1 if gate_control else 0)
+    # what the disturbance drives: the frequency injected, the gate's set point, the load
+    p[P.MODE] = drive(test.disturbance).kernel_mode
     p[P.EMULATION] = 1.0 if isl.emulation == "island" else 0.0
     p[P.TURBINE] = {"characteristic": 0, "ieee": 1, "linear": 2}[model]
 

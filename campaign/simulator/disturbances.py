@@ -2,7 +2,8 @@
 
 One scalar function, :func:`disturbance_pu`, gives every kind of disturbance at a time from
 its start; the simulator's loop calls it at each step (no signal arrays to build), and
-:func:`disturbance_signal` evaluates it on any time vector for analysis and figures.
+:func:`disturbance_signal` evaluates it on any time vector for analysis and figures. Each
+procedure (:mod:`campaign.procedures`) names its kind code here and packs its parameters.
 """
 
 from __future__ import annotations
@@ -12,16 +13,19 @@ import math
 import numpy as np
 from numba import njit
 
+from ..procedures.registry import BY_KIND, PROCEDURES
+
 KIND_CODES = {
     "none": 0,
-    "frequency_step": 1,
-    "frequency_ramp": 2,
-    "frequency_sweep": 3,
-    "sinus": 4,
-    "gate_ramp": 5,
-    "load_step": 6,
+    **{p.kind: p.code for p in PROCEDURES if p.code is not None},
     "samples": 7,
 }
+"""The waveform's kind codes: none, each procedure's, and sampled (a recording, a file)."""
+
+if len(set(KIND_CODES.values())) != len(KIND_CODES) or set(KIND_CODES.values()) != set(
+        range(len(KIND_CODES))):
+    raise ImportError(f"campaign.procedures: kind codes {KIND_CODES} are not 0-7 once each, "
+                      "as disturbance_pu takes them")
 
 
 @njit(cache=True)
@@ -89,22 +93,12 @@ def _fill(kind, d, tau_s, samples, out):
 
 
 def disturbance_parameters(disturbance) -> tuple[int, np.ndarray]:
-    """Kind code and parameter array of a plan's disturbance (see :func:`disturbance_pu`)."""
-    k = disturbance.kind
-    if k in ("frequency_step", "load_step"):
-        d = [disturbance.amplitude_pu]
-    elif k in ("frequency_ramp", "gate_ramp"):
-        d = [disturbance.rate_pu_per_s, disturbance.ramp_duration_s]
-    elif k == "frequency_sweep":
-        d = [disturbance.crest_pu, disturbance.sweep_duration_s, disturbance.start_hz,
-             disturbance.end_hz, 0.0 if disturbance.law == "logarithmic" else 1.0,
-             math.log(disturbance.end_hz / disturbance.start_hz)]
-    elif k == "sinus":
-        dur = disturbance.sinus_duration_s
-        d = [disturbance.crest_pu, disturbance.frequency_hz, math.inf if dur is None else dur]
-    else:  # 'file': its samples come with the call
+    """Kind code and parameter array of a plan's disturbance (see :func:`disturbance_pu`):
+    its procedure's."""
+    p = BY_KIND[disturbance.kind]
+    if p.code is None:  # a file: its samples come with the call
         return KIND_CODES["none"], np.zeros(1)
-    return KIND_CODES[k], np.array(d, dtype=float)
+    return p.code, np.array(p.pack(disturbance), dtype=float)
 
 
 def disturbance_signal(disturbance, time_s, start_s) -> np.ndarray:

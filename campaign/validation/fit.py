@@ -22,6 +22,7 @@ from scipy.optimize import least_squares
 from ..analysis.step import levels
 from ..errors import SimulationError
 from ..plan.schema import Plan
+from ..procedures import procedure
 from .replay import replay
 
 COMPARED = ("pid_out", "gate", "TU_pelec")
@@ -78,8 +79,9 @@ class Dataset:
 
 def signals_of(test, trace) -> list[str]:
     """The signals compared for a test: its recorded ones of :data:`COMPARED`, the island's
-    frequency in closed loop; a gate-control ramp (stroke replayed) compares the power only."""
-    if test.disturbance.kind == "gate_ramp":
+    frequency in closed loop; a test replayed from its recorded stroke (a gate-control ramp)
+    compares the power only."""
+    if procedure(test.disturbance).replayed_by(test.disturbance).stroke:
         return [s for s in ("TU_pelec",) if s in trace.signals]
     sigs = [s for s in COMPARED if s in trace.signals]
     if test.mode == "closed_loop" and "freq_dev" in trace.signals:

@@ -11,9 +11,12 @@ import numpy as np
 
 from ..analysis.step import levels
 from ..plan.schema import Plan, Test
+from ..procedures import procedure
+from ..signals import BY_NAME
 from ..simulator import SimulationResult, simulate
 
-REPLAYED = {"open_loop": "freq_dev", "closed_loop": "Sim_pelec"}
+MEASURED_POWER = "TU_pelec"
+"""The recorded power whose level before the disturbance is the replay's initial power."""
 
 
 def replay_test(plan: Plan, test: Test, trace) -> tuple[Test, tuple | None, bool]:
@@ -23,29 +26,24 @@ def replay_test(plan: Plan, test: Test, trace) -> tuple[Test, tuple | None, bool
     values [pu])`` or None when the nominal disturbance has to do (a PSS test, whose recorded
     load carries the PSS's modulation; a signal not recorded), and whether the signal is
     the stroke itself: a gate-control ramp's set point is not recorded, so its recorded
-    stroke drives the water and the turbine (the servomotor is not part of that test).
+    stroke drives the water and the turbine (the servomotor is not part of that test). The
+    recorded signal is the procedure's (:attr:`campaign.procedures.Procedure.replay`).
     """
     t = np.asarray(trace.time_s)
     s = trace.signals
     op = test.operating_point
     power_mw = op.power_mw
-    if "TU_pelec" in s:
-        power_mw = levels(t, s["TU_pelec"], test.start_s).initial * plan.unit.rated_turbine_power_mw
+    if MEASURED_POWER in s:
+        power_mw = (levels(t, s[MEASURED_POWER], test.start_s).initial
+                    * BY_NAME[MEASURED_POWER].per_pu(plan.unit))
     # not validated: a measured power the unit cannot give is initial_conditions' SimulationError
     new_op = op.model_copy(update={"power_mw": power_mw})
     replayed = test.model_copy(update={"operating_point": new_op})
-    kind = test.disturbance.kind
-    signal = None
-    if test.mode == "open_loop" and kind == "gate_ramp" and "gate" in s:
-        pre = levels(t, s["gate"], test.start_s).initial
-        return replayed, (t - test.start_s, s["gate"] - pre), True
-    if test.mode == "open_loop" and kind != "gate_ramp" and "freq_dev" in s:
-        pre = levels(t, s["freq_dev"], test.start_s).initial
-        signal = (t - test.start_s, s["freq_dev"] - pre)
-    elif test.mode == "closed_loop" and not test.pss and "Sim_pelec" in s:
-        pre = levels(t, s["Sim_pelec"], test.start_s).initial
-        signal = (t - test.start_s, s["Sim_pelec"] - pre)
-    return replayed, signal, False
+    how = procedure(test.disturbance).replayed_by(test.disturbance)
+    if how.signal not in s or test.pss:
+        return replayed, None, False
+    pre = levels(t, s[how.signal], test.start_s).initial
+    return replayed, (t - test.start_s, s[how.signal] - pre), how.stroke
 
 
 def replay(plan: Plan, test: Test, trace, turbine_model: str | None = None) -> SimulationResult:

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...procedures import procedure
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -73,8 +75,10 @@ def with_extension(plan, key: str, value):
 
 
 def step_like(test) -> bool:
-    """Tests with a level before and after (the step analyses apply)."""
-    return test.disturbance.kind in ("frequency_step", "frequency_ramp", "load_step", "gate_ramp")
+    """Tests whose step figures are evidence (a level before and after): their procedure's
+    :attr:`~campaign.procedures.Procedure.step_evidence` (not a file's, which the analysis
+    still analyses as a step)."""
+    return procedure(test.disturbance).step_evidence
 
 
 def tests_list(numbers) -> str:
