@@ -78,8 +78,9 @@ def pss_settings(plan) -> dict | None:
 
 
 def governor_chapter(plan) -> dict:
-    """The chapter's tables (``settings`` in the templates)."""
-    return {**settings_rows(plan), "pss": pss_settings(plan)}
+    """The chapter's tables (``settings`` in the templates); ``extensions`` is empty when no
+    extension of that table is switched on."""
+    return {"extensions": [], **settings_rows(plan), "pss": pss_settings(plan)}
 
 
 def governor_figures(figures: FigureList, plan) -> dict:
