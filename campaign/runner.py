@@ -29,7 +29,8 @@ PACKAGES = ("numpy", "scipy", "pandas", "numba", "pydantic", "PyYAML", "typer")
 
 @dataclass(frozen=True)
 class RunSummary:
-    """What a run produced: the folder, each test's trace and its analysis."""
+    """What a run produced: the folder, each test's trace (``results``) and its analysis
+    (``analyses``, :class:`~campaign.analysis.records.TestResult` by test number)."""
 
     folder: Path
     results: dict
@@ -350,11 +351,11 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
             })
         mirror, copies = rf.copy_inputs(tmp, plan_dir, inputs)
         from .analysis.characteristics import characteristics_summary
+        from .analysis.records import RunResults
+        from .results_io import write_json
 
-        results = {"source": source,
-                   "tests": {str(n): a.to_dict() for n, a in analyses.items()},
-                   "characteristics": characteristics_summary(plan)}
-        (tmp / rf.RESULTS).write_text(json.dumps(results, indent=1) + "\n")
+        write_json(tmp / rf.RESULTS, RunResults(source=source, tests=analyses,
+                                               characteristics=characteristics_summary(plan)))
         manifest = {
             "campaign": plan.campaign.title,
             "plant": plan.campaign.plant,

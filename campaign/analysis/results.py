@@ -5,54 +5,22 @@ Sinus and sweep responses are given against the frequency error, ``-freq_dev`` (
 governor's input: the PID output rises when the frequency falls).
 
 :func:`analyse_test` works on ``time_s`` and per-unit signals, whether they come from the
-simulator or from a bench recording; :data:`METRICS` names what an anticipated result can
-check.
+simulator or from a bench recording, and returns a :class:`~.records.TestResult`;
+:data:`METRICS` names what an anticipated result can check.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field, is_dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import frequency as fr
 from . import step as st
+from .records import Figures, Judgement, TestResult
 from .scope import POWER_SIGNALS, STEP_KINDS
-
-
-@dataclass
-class TestAnalysis:
-    """The figures computed on one test, by family (JSON-ready through :meth:`to_dict`)."""
-
-    number: int
-    kind: str
-    mode: str
-    start_s: float
-    figures: dict = field(default_factory=dict)
-    expectations: list = field(default_factory=list)
-    observations: list = field(default_factory=list)
-
-    def to_dict(self) -> dict:
-        return _jsonable(asdict(self))
-
-
-def _jsonable(x):
-    if is_dataclass(x):
-        return _jsonable(asdict(x))
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return [_jsonable(v) for v in x.tolist()]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
 
 # ----------------------------------------------------------------- per-family figures
 
@@ -195,97 +163,104 @@ def _sinus_family(t, s, test, plan, out, notes):
 # ----------------------------------------------------------------- metrics
 
 
-def _step_attr(attr):
-    def get(a, signal):
-        f = a.figures.get("step", {}).get(signal)
-        return getattr(f, attr) if f is not None else None
+@dataclass(frozen=True)
+class Measured:
+    """What a metric is computed on: the test's figures, and its signals from the
+    disturbance on (by name, per unit)."""
+
+    figures: Figures
+    after: dict[str, np.ndarray]
+
+
+def _of(family, attr):
+    def get(m: Measured, signal):
+        return m.figures.of(family, signal, attr)
     return get
 
 
 def _signal_stat(fn):
-    def get(a, signal):
-        y = a._signals.get(signal)
+    def get(m: Measured, signal):
+        y = m.after.get(signal)
         if y is None:
             return None
-        return float(fn(y[a._time >= a.start_s]))
+        return float(fn(y))
     return get
 
 
-def _water_hammer(attr):
-    def get(a, signal):
-        w = a.figures.get("water_hammer", {}).get(signal)
-        return getattr(w, attr) if w is not None else None
+def _figure(name, signals=None):
+    """A figure of the test whatever the signal named (or only for ``signals``)."""
+    def get(m: Measured, signal):
+        if signals is not None and signal not in signals:
+            return None
+        return getattr(m.figures, name)
     return get
 
 
-def _family(path, attr=None):
-    def get(a, signal):
-        x = a.figures.get(path)
-        if isinstance(x, dict):
-            x = x.get(signal)
-        if x is not None and attr is not None:
-            x = getattr(x, attr)
-        return x
-    return get
+def _rate_of_change(m: Measured, signal):
+    if signal in (None, "pid_out"):
+        return m.figures.pid_rate_per_s
+    return m.figures.gate_max_rate_pu_per_s if signal == "gate" else None
+
+
+def _stable(m: Measured, signal):
+    return None if m.figures.stable is None else (1.0 if m.figures.stable else 0.0)
+
+
+def _droop(m: Measured, signal):
+    return m.figures.droop.measured_droop_pu if m.figures.droop is not None else None
 
 
 METRICS: dict[str, tuple[Callable, str, str]] = {
-    "steady_state_change": (_step_attr("change"), "signal unit", "final minus initial level"),
-    "initial_value": (_step_attr("initial"), "signal unit", "level before the disturbance"),
-    "final_value": (_step_attr("final"), "signal unit", "mean over the last 5 s"),
+    "steady_state_change": (_of("step", "change"), "signal unit", "final minus initial level"),
+    "initial_value": (_of("step", "initial"), "signal unit", "level before the disturbance"),
+    "final_value": (_of("step", "final"), "signal unit", "mean over the last 5 s"),
     "min_value": (_signal_stat(np.min), "signal unit", "lowest value after the disturbance"),
     "max_value": (_signal_stat(np.max), "signal unit", "highest value after the disturbance"),
-    "dead_time_s": (_step_attr("dead_time_s"), "s", "first movement beyond the noise"),
-    "rise_time_s": (_step_attr("rise_time_s"), "s", "10-90 % rise time"),
-    "overshoot_pct": (_step_attr("overshoot_pct"), "%", "peak beyond the final level"),
-    "settling_time_s": (_step_attr("settling_time_s"), "s", "into the 5 % band for good"),
-    "immediate_jump": (
-        lambda a, sig: a.figures.get("pid_immediate_jump_pu") if sig in (None, "pid_out") else None,
-        "pu", "jump of the PID output at the disturbance"),
-    "rate_of_change": (
-        lambda a, sig: a.figures.get("pid_rate_per_s") if sig in (None, "pid_out") else (
-            a.figures.get("gate_max_rate_pu_per_s") if sig == "gate" else None),
-        "pu/s", "PID output's rate of increase (0.5-5 s), or the gate's largest speed"),
-    "water_hammer_depth": (_water_hammer("depth_pu"), "pu", "initial power move against the gate"),
-    "water_hammer_pct": (_water_hammer("depth_pct_of_change"), "%", "depth in % of the change"),
-    "water_hammer_duration_s": (_water_hammer("duration_s"), "s", "time against the gate"),
-    "resonance_hz": (lambda a, sig: a.figures.get("resonance_hz"), "Hz", "power's resonance"),
-    "sinus_gain": (_family("sinus", "gain"), "pu/pu", "gain against the frequency error"),
-    "sinus_phase_deg": (_family("sinus", "phase_deg"), "deg",
+    "dead_time_s": (_of("step", "dead_time_s"), "s", "first movement beyond the noise"),
+    "rise_time_s": (_of("step", "rise_time_s"), "s", "10-90 % rise time"),
+    "overshoot_pct": (_of("step", "overshoot_pct"), "%", "peak beyond the final level"),
+    "settling_time_s": (_of("step", "settling_time_s"), "s", "into the 5 % band for good"),
+    "immediate_jump": (_figure("pid_immediate_jump_pu", (None, "pid_out")), "pu",
+                       "jump of the PID output at the disturbance"),
+    "rate_of_change": (_rate_of_change, "pu/s",
+                       "PID output's rate of increase (0.5-5 s), or the gate's largest speed"),
+    "water_hammer_depth": (_of("water_hammer", "depth_pu"), "pu",
+                           "initial power move against the gate"),
+    "water_hammer_pct": (_of("water_hammer", "depth_pct_of_change"), "%",
+                         "depth in % of the change"),
+    "water_hammer_duration_s": (_of("water_hammer", "duration_s"), "s", "time against the gate"),
+    "resonance_hz": (_figure("resonance_hz"), "Hz", "power's resonance"),
+    "sinus_gain": (_of("sinus", "gain"), "pu/pu", "gain against the frequency error"),
+    "sinus_phase_deg": (_of("sinus", "phase_deg"), "deg",
                         "phase against the frequency error (-freq_dev)"),
-    "stable": (lambda a, sig: (1.0 if a.figures.get("stable") else 0.0)
-               if "stable" in a.figures else None, "1 = stable", "closed loop settles, no stop"),
-    "droop_pu": (lambda a, sig: a.figures["droop"].measured_droop_pu if "droop" in a.figures
-                 else None, "pu", "measured permanent droop"),
-    "stop_time_s": (lambda a, sig: a.figures.get("stop_time_s"), "s",
+    "stable": (_stable, "1 = stable", "closed loop settles, no stop"),
+    "droop_pu": (_droop, "pu", "measured permanent droop"),
+    "stop_time_s": (_figure("stop_time_s"), "s",
                     "when the disturbance was stopped at a frequency limit"),
 }
-"""Metric name -> (function(analysis, signal), unit, definition); where each is computed:
+"""Metric name -> (function(measured, signal), unit, definition), the function taking a
+:class:`Measured` and returning None where the metric is not computed; where each is computed:
 :data:`~campaign.analysis.scope.METRIC_SCOPE`."""
 
 
-def judge(expectation, analysis) -> dict:
-    """Evaluate one anticipated result on a test's analysis.
+def judge(expectation, measured: Measured) -> Judgement:
+    """Evaluate one anticipated result on a test's figures and signals.
 
-    Returns a dict with the expectation's fields, ``actual``, ``unit`` and ``verdict``:
-    ``pass``, ``fail``, ``not judged`` (free text) or ``not computed`` (with ``reason``).
+    Returns the expectation's fields with ``actual``, ``unit`` and ``verdict``: ``pass``,
+    ``fail``, ``not judged`` (free text) or ``not computed`` (with ``reason``).
     """
-    row = {k: v for k, v in expectation.model_dump().items()}
+    row = expectation.model_dump()
     if expectation.metric is None:
-        row.update(actual=None, verdict="not judged")
-        return row
+        return Judgement(**row, actual=None, verdict="not judged")
     if expectation.metric not in METRICS:
-        row.update(actual=None, verdict="not computed",
-                   reason=f"unknown metric (known: {', '.join(METRICS)})")
-        return row
+        return Judgement(**row, actual=None, verdict="not computed",
+                         reason=f"unknown metric (known: {', '.join(METRICS)})")
     fn, unit, _ = METRICS[expectation.metric]
-    value = fn(analysis, expectation.signal)
-    row["unit"] = unit
+    value = fn(measured, expectation.signal)
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        row.update(actual=None, verdict="not computed",
-                   reason=f"{expectation.metric} cannot be computed on "
-                          f"{expectation.signal or 'this test'}")
-        return row
+        return Judgement(**row, unit=unit, actual=None, verdict="not computed",
+                         reason=f"{expectation.metric} cannot be computed on "
+                                f"{expectation.signal or 'this test'}")
     value = float(value)
     ok = True
     if expectation.expected is not None:
@@ -294,11 +269,10 @@ def judge(expectation, analysis) -> dict:
         ok &= value >= expectation.min
     if expectation.max is not None:
         ok &= value <= expectation.max
-    row.update(actual=value, verdict="pass" if ok else "fail")
-    return row
+    return Judgement(**row, unit=unit, actual=value, verdict="pass" if ok else "fail")
 
 
-def analyse_test(plan, test, time_s, signals: dict, stop_time_s=None) -> TestAnalysis:
+def analyse_test(plan, test, time_s, signals: dict, stop_time_s=None) -> TestResult:
     """Compute a test's actual results and judge its anticipated results.
 
     Parameters
@@ -315,8 +289,7 @@ def analyse_test(plan, test, time_s, signals: dict, stop_time_s=None) -> TestAna
     t = np.asarray(time_s, dtype=float)
     s = {k: np.asarray(v, dtype=float) for k, v in signals.items()}
     kind = test.disturbance.kind
-    a = TestAnalysis(test.number, kind, test.mode, test.start_s)
-    out, notes = a.figures, a.observations
+    out, notes = {}, []  # the figures by field of Figures, the observations
     out["levels"] = {k: st.levels(t, v, test.start_s) for k, v in s.items()}
     if kind in STEP_KINDS:
         _step_family(t, s, test, plan, out, notes)
@@ -327,7 +300,8 @@ def analyse_test(plan, test, time_s, signals: dict, stop_time_s=None) -> TestAna
         _sweep_family(t, s, test, plan, out, notes)
     if kind == "sinus":
         _sinus_family(t, s, test, plan, out, notes)
-    a._time, a._signals = t, s  # for the metrics; not serialised
-    a.expectations = [judge(e, a) for e in test.anticipated]
-    del a._time, a._signals
-    return a
+    figures = Figures.model_validate(out)
+    measured = Measured(figures, {k: v[t >= test.start_s] for k, v in s.items()})
+    return TestResult(number=test.number, kind=kind, mode=test.mode, start_s=test.start_s,
+                      figures=figures, expectations=[judge(e, measured) for e in test.anticipated],
+                      observations=notes)

@@ -28,23 +28,27 @@ VERDICT_STYLE = {"pass": "green", "fail": "bold red", "not computed": "yellow",
 
 def run_json(summary) -> dict:
     """What ``campaign run --json`` prints: the folder, each test's analysis, the skipped."""
+    from ..results_io import to_json
+
     return {"folder": str(summary.folder),
-            "tests": {str(n): a.to_dict() for n, a in summary.analyses.items()},
+            "tests": {str(n): to_json(a) for n, a in summary.analyses.items()},
             "skipped": summary.skipped}
 
 
 def render_run(data: dict, out: Console) -> None:
-    """The anticipated-against-actual table of a run, its tally and its folder."""
+    """The anticipated-against-actual table of a run (:func:`run_json`'s, each test's
+    results as ``results.json`` holds them), its tally and its folder."""
+    from ..analysis.records import TestResult
     from ..report.formatting import fmt_expected, fmt_value
+    from ..results_io import from_json
 
     rows, counts = [], {}
     for number, res in data["tests"].items():
-        for e in res["expectations"]:
-            counts[e["verdict"]] = counts.get(e["verdict"], 0) + 1
-            metric = "" if e.get("metric") is None else f"{e['metric']}({e.get('signal') or ''})"
-            rows.append((number, e.get("text") or "", metric, fmt_expected(e),
-                         fmt_value(e.get("actual")),
-                         Text(e["verdict"], style=VERDICT_STYLE.get(e["verdict"], ""))))
+        for e in from_json(TestResult, res).expectations:
+            counts[e.verdict] = counts.get(e.verdict, 0) + 1
+            metric = "" if e.metric is None else f"{e.metric}({e.signal or ''})"
+            rows.append((number, e.text or "", metric, fmt_expected(e), fmt_value(e.actual),
+                         Text(e.verdict, style=VERDICT_STYLE.get(e.verdict, ""))))
 
     def col(i, header, **kw):
         return Col(header, [r[i] for r in rows], **kw)

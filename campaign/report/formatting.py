@@ -34,11 +34,16 @@ def fmt_fixed(x, decimals: int = 1) -> str:
     return f"{x:.{decimals}f}"
 
 
-def fmt_expected(e: dict) -> str:
-    """The check of an anticipated result: ``0.1 ± 0.005``, ``0.5 … 2.5``, ``≤ 0``."""
-    if e.get("expected") is not None:
-        return f"{fmt_value(e['expected'])} ± {fmt_value(e.get('tolerance'))}"
-    lo, hi = e.get("min"), e.get("max")
+def fmt_expected(e) -> str:
+    """The check of an anticipated result: ``0.1 ± 0.005``, ``0.5 … 2.5``, ``≤ 0``.
+
+    ``e`` has the fields ``expected``, ``tolerance``, ``min`` and ``max``: the plan's
+    :class:`~campaign.plan.schema.Expectation`, or its
+    :class:`~campaign.analysis.records.Judgement`.
+    """
+    if e.expected is not None:
+        return f"{fmt_value(e.expected)} ± {fmt_value(e.tolerance)}"
+    lo, hi = e.min, e.max
     if lo is not None and hi is not None:
         return f"{fmt_value(lo)} … {fmt_value(hi)}"
     if lo is not None:

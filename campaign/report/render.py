@@ -417,7 +417,7 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     plan = run.plan
     tests = [plan.test(n) for n in run.test_numbers]
     with guard_read(run, "the report"):
-        observations = {n: run.result(n).get("observations") or [] for n in run.test_numbers}
+        observations = {n: run.analysis(n).observations for n in run.test_numbers}
     disc_path, stub_written = ensure_discussion(run.folder, plan, tests, observations,
                                                 run.source)
     try:

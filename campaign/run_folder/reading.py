@@ -7,7 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis.records import TestResult
 from ..errors import CampaignError, RunError
+from ..results_io import from_json
 from .checks import _check_manifest, _check_results, _check_validation
 from .files import (
     INPUTS,
@@ -75,6 +77,8 @@ class RunFolder:
     ----------
     folder : Path
     manifest, results : dict
+        ``manifest.json`` and ``results.json`` as read (checked); :meth:`analysis` gives a
+        test's results typed.
     plan : campaign.plan.Plan
         The run's own ``plan.yaml``.
     validation : dict or None
@@ -90,6 +94,7 @@ class RunFolder:
     validation: dict | None = None
     warnings: list[str] = field(default_factory=list)
     _traces: dict = field(default_factory=dict)
+    _analyses: dict | None = None
 
     @property
     def source(self) -> str:
@@ -102,7 +107,22 @@ class RunFolder:
         return [t.number for t in self.plan.tests if t.number in done]
 
     def result(self, number: int) -> dict:
+        """The test's results as ``results.json`` holds them (a JSON object)."""
         return self.results["tests"][str(number)]
+
+    def analysis(self, number: int) -> TestResult:
+        """The test's results, typed (every test's read at the first call).
+
+        Raises
+        ------
+        RecordError
+            ``results.json`` does not hold the records campaign writes (the key and what is
+            wrong; :func:`guard_read` makes it one line naming the folder).
+        """
+        if self._analyses is None:
+            self._analyses = {int(n): from_json(TestResult, res)
+                              for n, res in self.results["tests"].items()}
+        return self._analyses[number]
 
     def entry(self, number: int) -> dict:
         """The manifest's entry of a test (initial conditions, trace path)."""

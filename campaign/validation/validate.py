@@ -22,6 +22,7 @@ from ..analysis.results import analyse_test
 from ..errors import CampaignError
 from ..plan.schema import Plan
 from ..progress import Progress, no_progress
+from ..results_io import to_json
 from ..run_folder import (
     VALIDATION,
     keep_earlier_validation,
@@ -187,8 +188,10 @@ def validate_run(
             "classical": _comparison(plan, test, traces[n], classical[n]),
         }
         figures[str(n)] = {
-            "measured": analyse_test(plan, test, traces[n].time_s, traces[n].signals).to_dict()["figures"],
-            "baseline": analyse_test(plan, test, base_sims[n].time_s, base_sims[n].signals).to_dict()["figures"],
+            "measured": to_json(analyse_test(plan, test, traces[n].time_s,
+                                             traces[n].signals))["figures"],
+            "baseline": to_json(analyse_test(plan, test, base_sims[n].time_s,
+                                             base_sims[n].signals))["figures"],
         }
     progress("Comparison", len(numbers), len(numbers))
     findings = _findings(diag, causes, nrmse)

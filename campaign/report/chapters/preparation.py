@@ -38,9 +38,8 @@ def initial_states(run) -> list[dict]:
     rows = []
     for n in run.test_numbers:
         test = plan.test(n)
-        lv = (run.result(n).get("figures") or {}).get("levels") or {}
-        g = (lv.get("gate") or {}).get("initial")
-        p = (lv.get("TU_pelec") or {}).get("initial")
+        figs = run.analysis(n).figures
+        g, p = figs.initial("gate"), figs.initial("TU_pelec")
         if g is None or p is None:
             continue
         gross = test.operating_point.gross_head_m or u.gross_head_m

@@ -65,7 +65,8 @@ def test_figure_kinds(test) -> list[str]:
 
 
 def figure_window(test, res, t_end) -> tuple[float, float]:
-    """The time range of a test's figures [s]."""
+    """The time range of a test's figures [s] (``res``: its
+    :class:`~campaign.analysis.records.TestResult`)."""
     start = test.start_s
     kind = test.disturbance.kind
     if test.mode == "closed_loop" or kind in ("frequency_sweep", "sinus"):
@@ -73,9 +74,9 @@ def figure_window(test, res, t_end) -> tuple[float, float]:
     if kind == "gate_ramp":
         d = test.disturbance
         return (max(0.0, start - 2.0), min(t_end, start + d.ramp_duration_s + 25.0))
-    steps = (res.get("figures") or {}).get("step") or {}
-    settle = [s.get("settling_time_s") for k, s in steps.items()
-              if k in ("gate", "TU_pelec", "pid_out") and s.get("settling_time_s") is not None]
+    steps = res.figures.step or {}
+    settle = [s.settling_time_s for k, s in steps.items()
+              if k in ("gate", "TU_pelec", "pid_out") and s.settling_time_s is not None]
     span = 1.5 * max(settle) if settle else t_end
     if kind == "frequency_ramp":
         span = max(span, test.disturbance.ramp_duration_s * 3)
@@ -104,8 +105,9 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                  curves) -> list[FigureJob]:
     """Add a test's figures to ``figures``; returns them, in order.
 
-    ``curves`` (a :class:`~.model_curves.ModelCurves`) gives the simulations the closed
-    loop tests are compared with.
+    ``res`` is the test's :class:`~campaign.analysis.records.TestResult`; ``curves`` (a
+    :class:`~.model_curves.ModelCurves`) gives the simulations the closed loop tests are
+    compared with.
     """
     plan = run.plan
     t = trace.time_s
@@ -113,7 +115,6 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
     n = test.number
     start = test.start_s
     win = figure_window(test, res, float(t[-1]))
-    figs = res.get("figures") or {}
     out = []
     this = "Test" if run.source != "sim" else "Simulation"
 
@@ -139,20 +140,19 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
         elif name == "power" and have("TU_pelec", "TU_pmec", "pmec"):
             keys = have("TU_pelec", "TU_pmec") or have("pmec")
             series = [_s(k, t, s[k]) for k in keys]
-            wh = (figs.get("water_hammer") or {}).get(keys[0])
+            wh = (res.figures.water_hammer or {}).get(keys[0])
             job = figures.power_with_water_hammer(
                 f"fig-t{n}-power", f"Test #{n}. Power; the water hammer marked",
-                series, start, wh, window=win)
+                series, start, wh.model_dump() if wh is not None else None, window=win)
         elif name == "gate_power" and have("gate") and have("TU_pelec", "TU_pmec", "pmec"):
             pk = have("TU_pelec", "TU_pmec", "pmec")[0]
             gate_series = [_s(k if k != "pid_out" else "PID output", t, s[k])
                            for k in have("pid_out", "gate")]
-            steps = figs.get("step") or {}
             marks = []
-            gdt = (steps.get("gate") or {}).get("dead_time_s")
+            gdt = res.figures.of("step", "gate", "dead_time_s")
             if gdt is not None:
                 marks.append((start + gdt, "gate moves"))
-            delay = figs.get("power_delay_after_gate_s")
+            delay = res.figures.power_delay_after_gate_s
             if delay is not None and gdt is not None:
                 marks.append((start + gdt + delay, f"power follows (+{delay:.2f} s)"))
             job = figures.stacked_time_plot(
@@ -160,8 +160,8 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                 f"Test #{n}. Gate servomotor stroke and power: the delay between them",
                 [(gate_series, STROKE_LABEL), ([_s(pk, t, s[pk])], POWER_LABEL)],
                 start_s=start, window=win, marks=marks)
-        elif name == "bode" and figs.get("sweep"):
-            job = _bode(figures, n, figs)
+        elif name == "bode" and res.figures.sweep:
+            job = _bode(figures, n, res.figures)
         elif name == "power_estimate" and have("gate") and have("TU_pelec"):
             job = _power_estimate(figures, plan, test, trace, win)
         elif name == "freq" and have("freq_dev"):
@@ -187,25 +187,26 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
 
 
 def _bode(figures, n, figs):
-    """Gain and phase of the sweep (Figure 11), the resonance marked."""
+    """Gain and phase of the sweep (Figure 11), the resonance marked (``figs``: the test's
+    :class:`~campaign.analysis.records.Figures`)."""
     curves = []
     colors = {"pid_out": COLORS["test"], "gate": COLORS["second"],
               "TU_pelec": COLORS["model"], "TU_pmec": COLORS["classical"]}
     for k in ("pid_out", "gate", "TU_pelec"):
-        r = figs["sweep"].get(k)
-        if r and r.get("f_hz"):
+        r = figs.sweep.get(k)
+        if r is not None and r.f_hz:
             curves.append(BodeCurve(k if k != "pid_out" else "PID output",
-                                    np.asarray(r["f_hz"], dtype=float),
-                                    np.asarray(r["gain"], dtype=float),
-                                    np.asarray(r["phase_deg"], dtype=float),
-                                    np.asarray(r["coherence"], dtype=float),
+                                    np.asarray(r.f_hz, dtype=float),
+                                    np.asarray(r.gain, dtype=float),
+                                    np.asarray(r.phase_deg, dtype=float),
+                                    np.asarray(r.coherence, dtype=float),
                                     colors[k]))
     if not curves:
         return None
     return figures.bode(f"fig-t{n}-bode",
                         f"Test #{n}. Frequency response to the frequency error from the "
                         "sweep, logarithmic scale; the resonance marked",
-                        curves, figs.get("resonance_hz"))
+                        curves, figs.resonance_hz)
 
 
 def _power_estimate(figures, plan, test, trace, win):

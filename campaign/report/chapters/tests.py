@@ -27,7 +27,7 @@ def tests_chapter(run, discussion, figures, curves) -> list[dict]:
     out = []
     for n in numbers:
         test = plan.test(n)
-        res = run.result(n)
+        res = run.analysis(n)
         trace = run.trace(n)
         step_rows, rows = computed_rows(test, res)
         figs = figures_of_test(figures, run, test, res, trace, set(numbers), curves)
@@ -47,7 +47,7 @@ def tests_chapter(run, discussion, figures, curves) -> list[dict]:
             "step_columns": [(label, unit) for _, label, unit in STEP_COLUMNS],
             "step_rows": step_rows,
             "computed": rows,
-            "observations": list(res.get("observations") or []),
+            "observations": list(res.observations),
             "discussion": render_markdown(md) if md and md.strip() else None,
             "figures": figs,
             "day": test.day,
@@ -85,7 +85,8 @@ def description_rows(plan, test) -> list[tuple[str, str]]:
 
 
 def initial_rows(plan, test, entry, res) -> list[tuple[str, str, str, str]]:
-    """Initial conditions: (quantity, planned, model, record)."""
+    """Initial conditions: (quantity, planned, model, record); ``entry`` is the test's in the
+    manifest, ``res`` its :class:`~campaign.analysis.records.TestResult`."""
     u = plan.unit
     op = test.operating_point
     ic = entry.get("initial_conditions") or {}
@@ -99,10 +100,8 @@ def initial_rows(plan, test, entry, res) -> list[tuple[str, str, str, str]]:
             ic = asdict(initial_conditions(plan, test)[0])
         except CampaignError:
             ic = {}
-    lv = (res.get("figures") or {}).get("levels") or {}
-
     def rec(sig, scale, decimals=1):
-        v = (lv.get(sig) or {}).get("initial")
+        v = res.figures.initial(sig)
         return fmt_fixed(v * scale, decimals) if v is not None else "–"
 
     gross = op.gross_head_m or u.gross_head_m
@@ -127,9 +126,8 @@ def anticipated(test) -> list[dict]:
     """The plan's anticipated results: their text and the check they are judged by."""
     out = []
     for e in test.anticipated:
-        d = e.model_dump()
         out.append({"text": e.text or f"{e.metric} of {e.signal or 'the test'}",
-                    "check": f"{e.metric} ({e.signal or 'test'}) {fmt_expected(d)}"
+                    "check": f"{e.metric} ({e.signal or 'test'}) {fmt_expected(e)}"
                     if e.metric else ""})
     return out
 
@@ -137,74 +135,68 @@ def anticipated(test) -> list[dict]:
 def expectation_rows(res) -> list[dict]:
     """The anticipated and actual results with their verdicts."""
     rows = []
-    for e in res.get("expectations") or []:
-        metric = e.get("metric")
-        check = ""
-        if metric:
-            check = f"{metric} ({e.get('signal') or 'test'})"
+    for e in res.expectations:
         rows.append({
-            "text": e.get("text") or "",
-            "check": check,
-            "expected": fmt_expected(e) if metric else "–",
-            "actual": fmt_value(e.get("actual")),
-            "unit": e.get("unit") or "",
-            "verdict": e.get("verdict") or "",
-            "reason": e.get("reason") or "",
+            "text": e.text or "",
+            "check": f"{e.metric} ({e.signal or 'test'})" if e.metric else "",
+            "expected": fmt_expected(e) if e.metric else "–",
+            "actual": fmt_value(e.actual),
+            "unit": e.unit or "",
+            "verdict": e.verdict or "",
+            "reason": e.reason or "",
         })
     return rows
 
 
 def computed_rows(test, res) -> tuple[list, list]:
     """The computed figures: (step table rows, other figures as (label, value, unit))."""
-    figs = res.get("figures") or {}
+    figs = res.figures
     step_rows = []
     shown = ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec")
     if test.mode == "closed_loop":
         shown += ("Sim_pelec",)
-    for sig, f in (figs.get("step") or {}).items():
+    for sig, f in (figs.step or {}).items():
         if sig not in shown:
             continue
-        step_rows.append([SIGNAL_TEXT.get(sig, sig)] + [fmt_value(f.get(k)) for k, _, _ in
-                                                         STEP_COLUMNS])
+        step_rows.append([SIGNAL_TEXT.get(sig, sig)] + [fmt_value(getattr(f, k))
+                                                         for k, _, _ in STEP_COLUMNS])
     rows = []
 
-    def add(label, key, unit, value=None):
-        v = figs.get(key) if value is None else value
-        if v is not None:
-            rows.append((label, fmt_value(v), unit))
+    def add(label, value, unit):
+        if value is not None:
+            rows.append((label, fmt_value(value), unit))
 
     if test.disturbance.kind != "load_step":
-        add("PID output immediate jump", "pid_immediate_jump_pu", "pu")
-        add("Rate of PID output change (0.5-5 s)", "pid_rate_per_s", "pu/s")
-    add("Largest gate speed", "gate_max_rate_pu_per_s", "pu/s")
-    add("Gate delay after the PID output", "gate_delay_after_pid_s", "s")
-    add("Power delay after the gate", "power_delay_after_gate_s", "s")
-    hammers = figs.get("water_hammer") or {}
+        add("PID output immediate jump", figs.pid_immediate_jump_pu, "pu")
+        add("Rate of PID output change (0.5-5 s)", figs.pid_rate_per_s, "pu/s")
+    add("Largest gate speed", figs.gate_max_rate_pu_per_s, "pu/s")
+    add("Gate delay after the PID output", figs.gate_delay_after_pid_s, "s")
+    add("Power delay after the gate", figs.power_delay_after_gate_s, "s")
+    hammers = figs.water_hammer or {}
     for sig in [k for k in ("TU_pelec", "pmec", "TU_pmec") if k in hammers][:1]:
         wh = hammers[sig]
-        if wh and wh.get("depth_pu"):
-            rows.append((f"Water hammer on {sig}: depth", fmt_value(wh["depth_pu"]), "pu"))
+        if wh.depth_pu:
+            rows.append((f"Water hammer on {sig}: depth", fmt_value(wh.depth_pu), "pu"))
             rows.append((f"Water hammer on {sig}: share of the final change",
-                         fmt_value(wh.get("depth_pct_of_change")), "%"))
-            rows.append((f"Water hammer on {sig}: duration", fmt_value(wh.get("duration_s")),
-                         "s"))
-    droop = figs.get("droop")
-    if droop and droop.get("measured_droop_pu") is not None:
-        rows.append(("Measured permanent droop", fmt_value(droop["measured_droop_pu"]), "pu"))
-        rows.append(("Permanent droop setting", fmt_value(droop.get("setting_pu")), "pu"))
-    add("Lowest frequency deviation", "freq_min_pu", "pu")
-    add("Highest frequency deviation", "freq_max_pu", "pu")
-    add("Final frequency deviation", "freq_final_pu", "pu")
-    if "stable" in figs:
-        rows.append(("Stable", fmt_value(bool(figs["stable"])), ""))
-    add("Disturbance stopped at a limit", "stop_time_s", "s")
-    add("Resonance of the electric power", "resonance_hz", "Hz")
-    for sig, inv in (figs.get("phase_inversions_hz") or {}).items():
+                         fmt_value(wh.depth_pct_of_change), "%"))
+            rows.append((f"Water hammer on {sig}: duration", fmt_value(wh.duration_s), "s"))
+    droop = figs.droop
+    if droop is not None and droop.measured_droop_pu is not None:
+        rows.append(("Measured permanent droop", fmt_value(droop.measured_droop_pu), "pu"))
+        rows.append(("Permanent droop setting", fmt_value(droop.setting_pu), "pu"))
+    add("Lowest frequency deviation", figs.freq_min_pu, "pu")
+    add("Highest frequency deviation", figs.freq_max_pu, "pu")
+    add("Final frequency deviation", figs.freq_final_pu, "pu")
+    if figs.stable is not None:
+        rows.append(("Stable", fmt_value(bool(figs.stable)), ""))
+    add("Disturbance stopped at a limit", figs.stop_time_s, "s")
+    add("Resonance of the electric power", figs.resonance_hz, "Hz")
+    for sig, inv in (figs.phase_inversions_hz or {}).items():
         if inv:
             rows.append((f"Phase inversions of {sig}", ", ".join(fmt_value(x) for x in inv),
                          "Hz"))
-    for sig, r in (figs.get("sinus") or {}).items():
-        rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: gain at {fmt_value(r.get('frequency_hz'))} Hz",
-                     fmt_value(r.get("gain")), "pu/pu"))
-        rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: phase", fmt_value(r.get("phase_deg")), "deg"))
+    for sig, r in (figs.sinus or {}).items():
+        rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: gain at {fmt_value(r.frequency_hz)} Hz",
+                     fmt_value(r.gain), "pu/pu"))
+        rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: phase", fmt_value(r.phase_deg), "deg"))
     return step_rows, rows

@@ -122,12 +122,11 @@ def run_points(run):
     """The run's initial steady states referred to rated head: (G, q, P(q), P(G)) [pu]."""
     pts = set()
     for n in run.test_numbers:
-        lv = (run.result(n).get("figures") or {}).get("levels") or {}
-        ic = run.entry(n).get("initial_conditions") or {}
-        g = (lv.get("gate") or {}).get("initial")
-        p = (lv.get("TU_pelec") or {}).get("initial")
-        h = (lv.get("head") or {}).get("initial") or ic.get("head_pu")
-        q = (lv.get("flow") or {}).get("initial") or ic.get("flow_pu")
+        figs = run.analysis(n).figures
+        ic = run.entry(n).get("initial_conditions") or {}  # the manifest's
+        g, p = figs.initial("gate"), figs.initial("TU_pelec")
+        h = figs.initial("head") or ic.get("head_pu")
+        q = figs.initial("flow") or ic.get("flow_pu")
         if None in (g, p, h, q) or h <= 0:
             continue
         pts.add((round(g, 4), round(q / math.sqrt(h), 4), round(p / h, 4),

@@ -112,5 +112,5 @@ def validation_figures(run, figures: FigureList, curves) -> list:
                 f"fig-val-t{n}-{sig.lower()}",
                 f"Test #{n}. Test and simulations: {what}",
                 series, ylabel, start_s=test.start_s,
-                window=figure_window(test, run.result(int(n)), float(t[-1]))))
+                window=figure_window(test, run.analysis(int(n)), float(t[-1]))))
     return out
