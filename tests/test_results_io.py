@@ -1,6 +1,6 @@
 """The result records and their JSON (campaign.results_io): a figure not given is absent, one
 not computed is null, both None in the record; a record reads back as it was written; the
-records have the analysis' fields."""
+records have the analysis' fields; the validations written before the NRMSE rename read."""
 
 from dataclasses import fields
 
@@ -22,12 +22,20 @@ from campaign.analysis.records import (
 )
 from campaign.analysis.results import analyse_test
 from campaign.results_io import RecordError, dumps, from_json, to_json
+from campaign.validation import compare
+from campaign.validation.records import (
+    SignalComparisonRecord,
+    Validation,
+    WindowErrorsRecord,
+)
 
 
 @pytest.mark.parametrize("record, dataclass", [
     (LevelsRecord, step.Levels), (StepRecord, step.StepFigures),
     (WaterHammerRecord, step.WaterHammer), (DroopRecord, step.DroopCheck),
     (SweepRecord, frequency.FrequencyResponse), (SinusRecord, frequency.Response),
+    (SignalComparisonRecord, compare.SignalComparison),
+    (WindowErrorsRecord, compare.WindowErrors),
 ])
 def test_a_record_has_the_fields_of_its_dataclass(record, dataclass):
     # a figure added to the analysis' dataclass and not to its record would be dropped
@@ -107,3 +115,21 @@ def test_a_malformed_record_names_the_key():
                                "start_s": 10.0, "figures": {"step": 3}})
     with pytest.raises(RecordError, match=r"^verdict: Field required"):
         from_json(Judgement, {"metric": "stable"})
+
+
+def test_a_validation_written_before_the_rename_reads():
+    comparison = {"nrmse": 0.02, "iec": {}, "largest_error": 0.01,
+                  "largest_error_time_s": 12.0, "lag_s": 0.0, "steady_state_error": 0.001}
+    earlier = {"verdict": "adequate", "tests": [1],
+               "nrmse": {"1": {"gate": {"baseline": 0.03, "extended": 0.03}}},
+               "nrmse_definition": "RMS of the changes",
+               "comparison": {"1": {"baseline": {"gate": comparison}}}}
+    v = from_json(Validation, earlier)
+    assert v.change_nrmse[1]["gate"].baseline == 0.03
+    assert v.change_nrmse_definition == "RMS of the changes"
+    assert v.comparison[1].baseline["gate"].trace_nrmse == 0.02
+    data = to_json(v)  # written under the new names only
+    assert "nrmse" not in data and data["change_nrmse"] == {
+        "1": {"gate": {"baseline": 0.03, "extended": 0.03}}}
+    assert data["comparison"]["1"]["baseline"]["gate"]["trace_nrmse"] == 0.02
+    assert "nrmse" not in data["comparison"]["1"]["baseline"]["gate"]

@@ -199,7 +199,7 @@ def _fake_validation(run_dir, tests):
     trace = read_run(run_dir)[2]
     sims = {n: trace[n] for n in tests}
     result = {"run": str(run_dir), "created": rf.now_iso(), "tests": tests,
-              "verdict": "adequate", "causes": [], "nrmse": {}, "warnings": []}
+              "verdict": "adequate", "causes": [], "change_nrmse": {}, "warnings": []}
     _write_validation(run_dir, result, tests, trace, sims, sims, sims)
     return result
 

@@ -147,7 +147,7 @@ def test_validate_at_80_columns(demo):
     assert_drawn_at_80(drawn, identifiers(json.dumps(result), out))
     assert_clock_ran(drawn, ["Diagnosis", "Calibration"])
     assert drawn.lines[0] == f"Verdict: {result['verdict']}"
-    for n, signals in result["nrmse"].items():
+    for n, signals in result["change_nrmse"].items():
         for sig in signals:
             assert any(re.match(rf"{n} +{sig} ", line) for line in drawn.lines), (n, sig)
 
@@ -162,7 +162,7 @@ SYNTHETIC_VALIDATION = {
                  "moving 0.38 s after the PID output in Tests #1 and #4."],
     "warnings": ["opening_rate_pu_per_s: the tests used (#1, #4) do not identify it; a large "
                  "negative frequency step would"],
-    "nrmse": {"1": {"TU_pelec": {"baseline": 0.026, "extended": 0.008}},
+    "change_nrmse": {"1": {"TU_pelec": {"baseline": 0.026, "extended": 0.008}},
               "4": {"freq_dev": {"baseline": 0.019, "extended": 0.0003}}},
     "ranking": [
         {"name": "surge_tank", "round": 1, "delta_bic": 392.0, "residual_share_removed": -0.32,

@@ -16,52 +16,57 @@ from .progress import ProgressLine
 
 
 def render_validation(result: dict, out: Console) -> None:
-    """The verdict, findings, warnings, NRMSE per test and signal, the hypotheses tried."""
+    """The verdict, findings, warnings, NRMSE per test and signal, the hypotheses tried, of
+    a validation as ``validation.json`` holds it."""
+    from ..results_io import from_json
+    from ..validation.records import Validation
+
+    v = from_json(Validation, result)
     style = {"extended": "bold green", "adequate": "green", "unexplained": "bold yellow"}
-    _print(out, "Verdict: ", (result["verdict"], style.get(result["verdict"], "")))
-    _bullets(out, Text("-"), result["findings"])
-    _bullets(out, Text("warning:", style="yellow"), result["warnings"])
-    rows = [(n, sig, v) for n, sigs in result["nrmse"].items() for sig, v in sigs.items()]
+    _print(out, "Verdict: ", (v.verdict, style.get(v.verdict, "")))
+    _bullets(out, Text("-"), v.findings)
+    _bullets(out, Text("warning:", style="yellow"), v.warnings)
+    rows = [(str(n), sig, e) for n, sigs in v.change_nrmse.items() for sig, e in sigs.items()]
     out.print(fit_table("NRMSE: plan's model, extended model", [[
         Col("#", [n for n, _, _ in rows], justify="right"),
         Col("signal", [s for _, s, _ in rows]),
-        Col("plan", [percent(v["baseline"]) for *_, v in rows], justify="right"),
-        Col("extended", [percent(v["extended"]) for *_, v in rows], justify="right"),
-        Col("gain", [percent(v["baseline"] - v["extended"], signed=True) for *_, v in rows],
+        Col("plan", [percent(e.baseline) for *_, e in rows], justify="right"),
+        Col("extended", [percent(e.extended) for *_, e in rows], justify="right"),
+        Col("gain", [percent(e.baseline - e.extended, signed=True) for *_, e in rows],
             justify="right"),
     ]], out.width))
-    ranking = result["ranking"]
+    ranking = v.ranking
     if not ranking:
         _print(out, "Hypotheses tried: none (the plan's model is within the noise)"
-               if result["verdict"] == "adequate" else "Hypotheses tried: none")
+               if v.verdict == "adequate" else "Hypotheses tried: none")
     else:
-        params = [[f"{k}={v:.4g}" for k, v in r["parameters"].items()] for r in ranking]
-        head = [Col("round", [str(r["round"]) for r in ranking], justify="right", drop=3)]
+        params = [[f"{k}={x:.4g}" for k, x in r.parameters.items()] for r in ranking]
+        head = [Col("round", [str(r.round) for r in ranking], justify="right", drop=3)]
         tail = [
-            Col("ΔBIC", [f"{r['delta_bic']:.0f}" for r in ranking], justify="right"),
-            Col("removed", [percent(r["residual_share_removed"], 0) for r in ranking],
+            Col("ΔBIC", [f"{r.delta_bic:.0f}" for r in ranking], justify="right"),
+            Col("removed", [percent(r.residual_share_removed, 0) for r in ranking],
                 justify="right", drop=2),
-            Col("cross-val.", [r["cross_validation"] for r in ranking], justify="right",
+            Col("cross-val.", [r.cross_validation for r in ranking], justify="right",
                 drop=1),
-            Col("kept", ["yes" if r["kept"] else "" for r in ranking]),
+            Col("kept", ["yes" if r.kept else "" for r in ranking]),
         ]
-        name = Col("hypothesis", [r["name"] for r in ranking])
+        name = Col("hypothesis", [r.name for r in ranking])
         stacked = Col("hypothesis / parameters", [  # 'name = value' wraps before the '='
-            Text(r["name"]) + Text("".join(f"\n {p.replace('=', ' = ')}" for p in ps),
-                                   style="cyan")
+            Text(r.name) + Text("".join(f"\n {p.replace('=', ' = ')}" for p in ps),
+                                style="cyan")
             for r, ps in zip(ranking, params, strict=True)], wrap=True, cap=None)
         out.print(fit_table("Hypotheses tried", [
             [*head, name, *tail, Col("parameters", [", ".join(p) for p in params],
                                      wrap=True, cap=None)],
             [*head, stacked, *tail],
         ], out.width))
-    written = [str(Path(result["run"]) / "validation.json")]
-    if result.get("extended_plan"):
-        written.append(result["extended_plan"])
+    written = [str(Path(v.run) / "validation.json")]
+    if v.extended_plan:
+        written.append(v.extended_plan)
     _print(out, "Written: ", ", ".join(written))
-    if result.get("replaced"):
-        _print(out, "Earlier validation: ", result["replaced"])
-    _bullets(out, Text("stale:", style="yellow"), result.get("stale_reports") or [])
+    if v.replaced:
+        _print(out, "Earlier validation: ", v.replaced)
+    _bullets(out, Text("stale:", style="yellow"), v.stale_reports)
 
 
 def validate_cmd(

@@ -84,8 +84,9 @@ def _check_validation(path: Path, v: dict, numbers: set) -> None:
         bad("tests", "not a list of the plan's test numbers")
     if not isinstance(v.get("verdict"), str):
         bad("verdict", "missing")
-    for key, kind in (("causes", list), ("nrmse", dict), ("ranking", list),
-                      ("findings", list), ("warnings", list), ("comparison", dict),
-                      ("figures", dict), ("calibration", dict)):
+    # change_nrmse is nrmse in the validations written before it was renamed
+    for key, kind in (("causes", list), ("change_nrmse", dict), ("nrmse", dict),
+                      ("ranking", list), ("findings", list), ("warnings", list),
+                      ("comparison", dict), ("figures", dict), ("calibration", dict)):
         if v.get(key) is not None and not isinstance(v[key], kind):
             bad(key, f"not a{'n object' if kind is dict else ' list'}")

@@ -82,7 +82,9 @@ class RunFolder:
     plan : campaign.plan.Plan
         The run's own ``plan.yaml``.
     validation : dict or None
-        ``validation.json`` when ``campaign validate`` has run.
+        ``validation.json`` as read (checked) when ``campaign validate`` has run;
+        :func:`campaign.results_io.from_json` types it
+        (:class:`~campaign.validation.records.Validation`).
     warnings : list of str
         What the checks found that does not stop the reading (a file edited after the run).
     """

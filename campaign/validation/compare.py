@@ -4,7 +4,10 @@ Errors are computed on the unfiltered signals. Normalisations are stated with ea
 
 * NRMSE: the root-mean-square error after the disturbance divided by the measured signal's
   peak-to-peak range over the same window (its "step size"), so that a perfect model gives
-  0 and a model that stays at the initial value gives about 0.5 or more;
+  0 and a model that stays at the initial value gives about 0.5 or more; computed on the
+  traces as they are, offsets included, it is ``trace_nrmse`` in ``validation.json``
+  (the diagnosis' ``change_nrmse`` removes the initial levels first: see
+  :mod:`campaign.validation.records`);
 * the windowed errors of IEC 61400-27-2: mean error (ME), mean absolute error (MAE) and
   maximum error (MXE) in the pre-disturbance, transient and steady-state windows, each
   divided by the measured step (final minus initial level).
@@ -123,9 +126,10 @@ def lag_s(time_s, measured, simulated, start_s, max_lag_s=2.0) -> float:
 
 @dataclass(frozen=True)
 class SignalComparison:
-    """Measured against simulated, one signal of one test."""
+    """Measured against simulated, one signal of one test (``trace_nrmse``: :func:`nrmse`
+    of the traces)."""
 
-    nrmse: float
+    trace_nrmse: float
     iec: dict
     largest_error: float
     largest_error_time_s: float
@@ -147,7 +151,7 @@ def compare_signal(time_s, measured, simulated, start_s, transient_s=None) -> Si
     k = int(np.argmax(np.abs(e)))
     lm, ls = levels(t, ym, start_s), levels(t, ys, start_s)
     return SignalComparison(
-        nrmse=nrmse(t, ym, ys, start_s),
+        trace_nrmse=nrmse(t, ym, ys, start_s),
         iec=iec_window_errors(t, ym, ys, start_s, transient_s),
         largest_error=float(e[k]),
         largest_error_time_s=float(t[k]),

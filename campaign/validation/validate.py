@@ -1,18 +1,15 @@
 """``campaign validate``: replay a bench run on the plan's model, compare, calibrate,
 diagnose, and say what the simulation gets wrong.
 
-The one entry point is :func:`validate_run`; it writes ``RUN_DIR/validation.json`` and the
-overlay traces ``RUN_DIR/validation/<N>.csv`` (measured, plan model, extended model,
-classical model) for the report.
+The one entry point is :func:`validate_run`; it writes ``RUN_DIR/validation.json`` (a
+:class:`~.records.Validation`) and the overlay traces ``RUN_DIR/validation/<N>.csv``
+(measured, plan model, extended model, classical model) for the report.
 """
 
 from __future__ import annotations
 
-import json
-import math
 import os
 import shutil
-from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +19,7 @@ from ..analysis.results import analyse_test
 from ..errors import CampaignError
 from ..plan.schema import Plan
 from ..progress import Progress, no_progress
-from ..results_io import to_json
+from ..results_io import dumps, to_json
 from ..run_folder import (
     VALIDATION,
     keep_earlier_validation,
@@ -40,7 +37,24 @@ from . import hypotheses as hyp
 from .compare import compare_signal
 from .diagnose import Diagnosis, diagnose
 from .fit import Dataset, fit_parameters, signals_of
+from .records import (
+    Calibration,
+    Cause,
+    ChangeNrmse,
+    Cost,
+    ModelComparisons,
+    ModelFigures,
+    Trial,
+    Validation,
+)
 from .replay import replay
+
+OVERLAY_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pelec")
+"""The signals of a validation overlay (``validation/<N>.csv``) that the test recorded: the
+report's validation figures and its closed loop figures (Figures 18-20) draw them."""
+
+CHANGE_NRMSE_DEFINITION = ("RMS of (simulated - measured) changes from their pre-disturbance "
+                           "levels after the disturbance, over the measured range after it")
 
 
 class ValidationError(CampaignError):
@@ -86,23 +100,10 @@ def _evidence(name: str, plan: Plan, traces: dict, sims: dict, values: dict, tes
 
 
 def _comparison(plan, test, trace, sim) -> dict:
-    out = {}
-    for sig in signals_of(test, trace):
-        c = compare_signal(trace.time_s, trace.signals[sig], sim.signals[sig], test.start_s)
-        out[sig] = asdict(c)
-    return out
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
+    """The comparison figures of a test's compared signals, by signal."""
+    return {sig: compare_signal(trace.time_s, trace.signals[sig], sim.signals[sig],
+                                test.start_s)
+            for sig in signals_of(test, trace)}
 
 
 def validate_run(
@@ -130,7 +131,8 @@ def validate_run(
     Returns
     -------
     dict
-        What ``validation.json`` holds.
+        What ``validation.json`` holds, as JSON (:func:`campaign.results_io.from_json` types
+        it as a :class:`~.records.Validation`), and ``extended_plan``: the plan written.
     """
     run_dir = Path(run_dir)
     progress = progress or no_progress
@@ -163,63 +165,54 @@ def validate_run(
     progress("Calibration", 0, None)
     calibration = calibrate(diag.plan, traces, numbers)
 
-    causes = []
-    for name, values in diag.causes.items():
-        causes.append({
-            "name": name,
-            "parameters": values,
-            "uncertainty": diag.uncertainty.get(name, {}),
-            "evidence": _evidence(name, plan, traces, base_sims, values, numbers, library),
-            "signature": {h.name: h for h in library}[name].signature,
-        })
-    nrmse, gain, comparison, figures = {}, {}, {}, {}
+    by_name = {h.name: h for h in library}
+    evidence = {name: _evidence(name, plan, traces, base_sims, values, numbers, library)
+                for name, values in diag.causes.items()}
+    causes = [Cause(name=name, parameters=values, uncertainty=diag.uncertainty.get(name, {}),
+                    evidence=evidence[name], signature=by_name[name].signature)
+              for name, values in diag.causes.items()]
+    change_nrmse, gain, comparison, figures = {}, {}, {}, {}
     for i, n in enumerate(numbers):
         progress("Comparison", i, len(numbers), f"#{n}")
         test = plan.test(n)
-        nrmse[str(n)] = {}
-        gain[str(n)] = {}
+        change_nrmse[n], gain[n] = {}, {}
         for sig, b in diag.baseline_nrmse.get(n, {}).items():
             e = diag.extended_nrmse.get(n, {}).get(sig, b)
-            nrmse[str(n)][sig] = {"baseline": b, "extended": e}
-            gain[str(n)][sig] = b - e
-        comparison[str(n)] = {
-            "baseline": _comparison(plan, test, traces[n], base_sims[n]),
-            "extended": _comparison(plan, test, traces[n], ext_sims[n]),
-            "classical": _comparison(plan, test, traces[n], classical[n]),
-        }
-        figures[str(n)] = {
-            "measured": to_json(analyse_test(plan, test, traces[n].time_s,
-                                             traces[n].signals))["figures"],
-            "baseline": to_json(analyse_test(plan, test, base_sims[n].time_s,
-                                             base_sims[n].signals))["figures"],
-        }
+            change_nrmse[n][sig] = ChangeNrmse(baseline=b, extended=e)
+            gain[n][sig] = b - e
+        comparison[n] = ModelComparisons(
+            baseline=_comparison(plan, test, traces[n], base_sims[n]),
+            extended=_comparison(plan, test, traces[n], ext_sims[n]),
+            classical=_comparison(plan, test, traces[n], classical[n]))
+        figures[n] = ModelFigures(
+            measured=analyse_test(plan, test, traces[n].time_s, traces[n].signals).figures,
+            baseline=analyse_test(plan, test, base_sims[n].time_s, base_sims[n].signals).figures)
     progress("Comparison", len(numbers), len(numbers))
-    findings = _findings(diag, causes, nrmse)
-    result = {
-        "run": str(run_dir),
-        "created": now_iso(),
-        "tests": numbers,
-        "verdict": diag.verdict,
-        "causes": causes,
-        "nrmse": nrmse,
-        "nrmse_definition": "RMS of (simulated - measured) changes from their pre-disturbance "
-                            "levels after the disturbance, over the measured range after it",
-        "gain": gain,
-        "findings": findings,
-        "warnings": run.warnings + diag.warnings + calibration["warnings"],
-        "ranking": [
-            {"name": t.name, "round": t.round, "delta_bic": t.delta_bic,
-             "residual_share_removed": t.excess_share, "cross_validation": f"{t.cv_wins}/{t.cv_tests}",
-             "kept": t.kept, "parameters": t.values, "uncertainty": t.uncertainty}
+    validation = Validation(
+        run=str(run_dir),
+        created=now_iso(),
+        tests=numbers,
+        verdict=diag.verdict,
+        causes=causes,
+        change_nrmse=change_nrmse,
+        change_nrmse_definition=CHANGE_NRMSE_DEFINITION,
+        gain=gain,
+        findings=_findings(diag, evidence, numbers),
+        warnings=run.warnings + diag.warnings + calibration["warnings"],
+        ranking=[
+            Trial(name=t.name, round=t.round, delta_bic=t.delta_bic,
+                  residual_share_removed=t.excess_share,
+                  cross_validation=f"{t.cv_wins}/{t.cv_tests}", kept=t.kept,
+                  parameters=t.values, uncertainty=t.uncertainty)
             for t in sorted(diag.trials, key=lambda t: (t.round, t.delta_bic))
         ],
-        "cost": {"baseline": diag.baseline_cost, "extended": diag.extended_cost,
-                 "noise": diag.noise_cost},
-        "calibration": calibration,
-        "comparison": comparison,
-        "figures": figures,
-    }
-    result = _jsonable(result)
+        cost=Cost(baseline=diag.baseline_cost, extended=diag.extended_cost,
+                  noise=diag.noise_cost),
+        calibration=Calibration(**calibration),
+        comparison=comparison,
+        figures=figures,
+    )
+    result = to_json(validation)
     progress("Writing", 0, None, str(run_dir / "validation.json"))
     _write_validation(run_dir, result, numbers, traces, base_sims, ext_sims, classical)
     if write_plan is not None:
@@ -228,16 +221,19 @@ def validate_run(
     return result
 
 
-def _findings(diag: Diagnosis, causes: list, nrmse: dict) -> list[str]:
+def _findings(diag: Diagnosis, evidence: dict, numbers) -> list[str]:
+    """The worst-fitted signals, the causes with their parameters and evidence, the verdict's
+    sentence."""
     out = []
-    worst = sorted(((v["baseline"], int(n), s) for n, d in nrmse.items() for s, v in d.items()),
-                   reverse=True)[:3]
+    worst = sorted(((b, n, s) for n in numbers
+                    for s, b in diag.baseline_nrmse.get(n, {}).items()), reverse=True)[:3]
     for b, n, s in worst:
         out.append(f"The plan's model misses {s} in Test #{n} by {100 * b:.1f} % (NRMSE).")
-    for c in causes:
-        params = ", ".join(f"{k} = {v:.4g} +/- {c['uncertainty'].get(k, float('nan')):.2g}"
-                           for k, v in c["parameters"].items())
-        out.append(f"Cause: {c['name']} ({params}). {c['evidence']}")
+    for name, values in diag.causes.items():
+        uncertainty = diag.uncertainty.get(name, {})
+        params = ", ".join(f"{k} = {v:.4g} +/- {uncertainty.get(k, float('nan')):.2g}"
+                           for k, v in values.items())
+        out.append(f"Cause: {name} ({params}). {evidence[name]}")
     if diag.verdict == "adequate":
         out.append("No hypothesis improves the model beyond what the noise explains: the "
                    "plan's model is adequate for these tests.")
@@ -266,12 +262,10 @@ def _write_validation(run_dir: Path, result: dict, numbers, traces, base, ext,
         result["stale_reports"] = [  # the new validation.json differs from what they show
             f"{r.get('pdf')} (made {r.get('created', '?')}) does not show this validation; "
             "render it again" for r in reports]
-        text = json.dumps(result, indent=1) + "\n"
-        tmp_json.write_text(text)
+        tmp_json.write_text(dumps(result))
         result["replaced"] = keep_earlier_validation(run_dir)
         if result["replaced"] is not None:  # the file says what it replaced
-            text = json.dumps(result, indent=1) + "\n"
-            tmp_json.write_text(text)
+            tmp_json.write_text(dumps(result))
         os.replace(tmp_dir, run_dir / "validation")
         os.replace(tmp_json, run_dir / VALIDATION)
     except OSError as exc:
@@ -292,7 +286,7 @@ def _write_overlays(folder: Path, numbers, traces, base, ext, classical) -> None
         data = {"time_s": traces[n].time_s}
         for label, src in (("measured", traces[n].signals), ("plan", base[n].signals),
                            ("extended", ext[n].signals), ("classical", classical[n].signals)):
-            for sig in ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pelec"):
+            for sig in OVERLAY_SIGNALS:
                 if sig in src and sig in traces[n].signals:
                     data[f"{sig}_{label}_pu"] = src[sig]
         write_columns_csv(folder / f"{n}.csv", data)

@@ -173,8 +173,8 @@ def dead_time_case():
 
 def assert_gain_is_real(validation: dict, control_validation: dict) -> list:
     """The gain on the signals the effect shows in (see the module); returns them."""
-    nrmse, gain = validation["nrmse"], validation["gain"]
-    reference = control_validation["nrmse"]
+    nrmse, gain = validation["change_nrmse"], validation["gain"]
+    reference = control_validation["change_nrmse"]
     affected = []
     for n, signals in nrmse.items():
         for sig, e in signals.items():
@@ -219,10 +219,10 @@ def test_control_without_effect_is_adequate(control):
     assert v["causes"] == []
     assert v["ranking"] == []  # the residual is the noise's: nothing is tried
     assert v["cost"]["baseline"] <= NOISE_MARGIN * v["cost"]["noise"]
-    for signals in v["nrmse"].values():
+    for signals in v["change_nrmse"].values():
         for e in signals.values():
             assert e["extended"] == e["baseline"]
-    assert sorted(int(n) for n in v["nrmse"]) == list(ALL_TESTS)
+    assert sorted(int(n) for n in v["change_nrmse"]) == list(ALL_TESTS)
 
 
 def test_the_pipeline_runs_from_the_bench_files(control):
@@ -388,13 +388,13 @@ def test_validation_json_holds_the_results(campaign_of):
     assert set(cause["uncertainty"]) == {"dead_time_s"}
     assert 0 < cause["uncertainty"]["dead_time_s"] < 0.05
     assert "after the PID output" in cause["evidence"]
-    assert sorted(on_disk["nrmse"]) == sorted(on_disk["gain"]) == [str(n) for n in BASE_TESTS]
-    for n, signals in on_disk["nrmse"].items():
+    assert sorted(on_disk["change_nrmse"]) == sorted(on_disk["gain"]) == [str(n) for n in BASE_TESTS]
+    for n, signals in on_disk["change_nrmse"].items():
         assert {"pid_out", "gate", "TU_pelec"} <= set(signals)
         for sig, e in signals.items():
             assert set(e) == {"baseline", "extended"}
             assert on_disk["gain"][n][sig] == pytest.approx(e["baseline"] - e["extended"])
-    assert "freq_dev" in on_disk["nrmse"]["4"]  # closed loop: the island's frequency too
+    assert "freq_dev" in on_disk["change_nrmse"]["4"]  # closed loop: the island's frequency too
     for n in BASE_TESTS:
         assert (c.run_dir / "validation" / f"{n}.csv").is_file()
 

@@ -12,6 +12,8 @@ import numpy as np
 
 from ...errors import CampaignError
 from ...model.turbine import characteristics_from_plan
+from ...results_io import from_json
+from ...validation.records import Validation
 
 
 def estimated_mechanical_power(plan, time_s, gate_pu, power_pu, start_s):
@@ -71,10 +73,18 @@ class ModelCurves:
     classical model driven by the recorded disturbance from the measured initial power, the
     curves the validation chapter shows too. Otherwise the test is simulated on both models
     with the plan's nominal disturbance.
+
+    Attributes
+    ----------
+    validation : Validation or None
+        The run's ``validation.json``, typed (None without a validation): the tests it
+        replayed, and what the validation chapter shows.
     """
 
     def __init__(self, run):
         self.run = run
+        self.validation: Validation | None = (
+            None if run.validation is None else from_json(Validation, run.validation))
         self._closed_loop: dict[int, dict] = {}
         self._overlays: dict[int, Overlay | None] = {}
 
@@ -82,9 +92,9 @@ class ModelCurves:
         """The validation's overlay of a test (None without a validation of the test, or
         when its overlay file is missing)."""
         if number not in self._overlays:
-            v = self.run.validation
+            v = self.validation
             path = self.run.path(f"validation/{number}.csv", "validation overlays")
-            ok = v is not None and number in {int(n) for n in v.get("tests", [])}
+            ok = v is not None and number in v.tests
             self._overlays[number] = read_overlay(path) if ok and path.is_file() else None
         return self._overlays[number]
 

@@ -7,6 +7,8 @@ model, classical model) like Figures 18-20.
 
 from __future__ import annotations
 
+from ...analysis.records import Figures
+from ...validation.records import Calibration
 from ..formatting import fmt_fixed, fmt_value
 from ..style import COLORS
 from .figure_list import FigureList
@@ -23,65 +25,69 @@ OVERLAY_CURVES = (("Test", "measured", COLORS["test"], "-", 1.3),
                   ("Classical model", "classical", COLORS["classical"], ":", None))
 """The curves of an overlay figure: (label, the overlay's column, colour, dash, width)."""
 
+
+def _measured_droop(f: Figures):
+    return f.droop.measured_droop_pu if f.droop is not None else None
+
+
 SIDE_BY_SIDE = (
-    ("gate dead time [s]", lambda f: (f.get("step") or {}).get("gate", {}).get("dead_time_s")),
-    ("gate delay after the PID output [s]", lambda f: f.get("gate_delay_after_pid_s")),
-    ("TU_pelec steady change [pu]", lambda f: (f.get("step") or {}).get("TU_pelec", {}).get("change")),
-    ("water hammer depth [pu]", lambda f: (f.get("water_hammer") or {}).get("TU_pelec", {}).get("depth_pu")),
-    ("largest gate speed [pu/s]", lambda f: f.get("gate_max_rate_pu_per_s")),
-    ("measured droop [pu]", lambda f: (f.get("droop") or {}).get("measured_droop_pu")),
-    ("lowest frequency deviation [pu]", lambda f: f.get("freq_min_pu")),
-    ("power resonance [Hz]", lambda f: f.get("resonance_hz")),
-    ("sinus gain of the gate [pu/pu]", lambda f: (f.get("sinus") or {}).get("gate", {}).get("gain")),
-    ("sinus phase of TU_pelec [deg]", lambda f: (f.get("sinus") or {}).get("TU_pelec", {}).get("phase_deg")),
+    ("gate dead time [s]", lambda f: f.of("step", "gate", "dead_time_s")),
+    ("gate delay after the PID output [s]", lambda f: f.gate_delay_after_pid_s),
+    ("TU_pelec steady change [pu]", lambda f: f.of("step", "TU_pelec", "change")),
+    ("water hammer depth [pu]", lambda f: f.of("water_hammer", "TU_pelec", "depth_pu")),
+    ("largest gate speed [pu/s]", lambda f: f.gate_max_rate_pu_per_s),
+    ("measured droop [pu]", _measured_droop),
+    ("lowest frequency deviation [pu]", lambda f: f.freq_min_pu),
+    ("power resonance [Hz]", lambda f: f.resonance_hz),
+    ("sinus gain of the gate [pu/pu]", lambda f: f.of("sinus", "gate", "gain")),
+    ("sinus phase of TU_pelec [deg]", lambda f: f.of("sinus", "TU_pelec", "phase_deg")),
 )
-"""The tests' figures compared measured and simulated: (label, how to find it)."""
+"""The tests' figures compared measured and simulated: (label, the figure of a test's
+:class:`~campaign.analysis.records.Figures`)."""
 
 
 def validation_chapter(run, figures: FigureList, curves) -> dict | None:
     """The chapter's tables and figures (``validation`` in the templates), None when the run
     has no validation; its figures are added to ``figures``. ``curves`` (a
-    :class:`~.model_curves.ModelCurves`) reads the overlays."""
-    v = run.validation
+    :class:`~.model_curves.ModelCurves`) holds the run's validation, typed, and reads the
+    overlays."""
+    v = curves.validation
     if v is None:
         return None
     fmt = fmt_value
     causes = []
-    for c in v.get("causes", []):
-        params = [(k, fmt(val), fmt((c.get("uncertainty") or {}).get(k)))
-                  for k, val in (c.get("parameters") or {}).items()]
-        causes.append({"name": c["name"], "params": params, "evidence": c.get("evidence", "")})
-    nrmse = []
-    for n, sigs in (v.get("nrmse") or {}).items():
+    for c in v.causes:
+        params = [(k, fmt(val), fmt(c.uncertainty.get(k))) for k, val in c.parameters.items()]
+        causes.append({"name": c.name, "params": params, "evidence": c.evidence})
+    nrmse = []  # the NRMSE of the changes (validation.json's change_nrmse)
+    for n, sigs in v.change_nrmse.items():
         for sig, e in sigs.items():
-            nrmse.append((f"#{n}", SIGNAL_TEXT.get(sig, sig), fmt_fixed(100 * e["baseline"], 2),
-                          fmt_fixed(100 * e["extended"], 2),
-                          fmt_fixed(100 * (e["baseline"] - e["extended"]), 2)))
-    ranking = [(str(r["round"]), r["name"], fmt_fixed(r["delta_bic"], 0),
-                fmt_fixed(100 * r["residual_share_removed"], 0), r["cross_validation"],
-                "yes" if r["kept"] else "",
-                ", ".join(f"{k} = {fmt(x)}" for k, x in (r.get("parameters") or {}).items()))
-               for r in v.get("ranking", [])]
+            nrmse.append((f"#{n}", SIGNAL_TEXT.get(sig, sig), fmt_fixed(100 * e.baseline, 2),
+                          fmt_fixed(100 * e.extended, 2),
+                          fmt_fixed(100 * (e.baseline - e.extended), 2)))
+    ranking = [(str(r.round), r.name, fmt_fixed(r.delta_bic, 0),
+                fmt_fixed(100 * r.residual_share_removed, 0), r.cross_validation,
+                "yes" if r.kept else "",
+                ", ".join(f"{k} = {fmt(x)}" for k, x in r.parameters.items()))
+               for r in v.ranking]
     side = []
-    for n, figs in (v.get("figures") or {}).items():
-        meas, base = figs.get("measured") or {}, figs.get("baseline") or {}
+    for n, figs in v.figures.items():
         for label, get in SIDE_BY_SIDE:
-            a, b = get(meas), get(base)
+            a, b = get(figs.measured), get(figs.baseline)
             if a is None and b is None:
                 continue
             side.append((f"#{n}", label, fmt(a), fmt(b)))
-    cal = v.get("calibration") or {}
-    calibration = [(k, fmt((cal.get("plan") or {}).get(k)), fmt(val),
-                    fmt((cal.get("uncertainty") or {}).get(k)))
-                   for k, val in (cal.get("fitted") or {}).items()]
+    cal = v.calibration or Calibration()
+    calibration = [(k, fmt(cal.plan.get(k)), fmt(val), fmt(cal.uncertainty.get(k)))
+                   for k, val in cal.fitted.items()]
     return {
-        "verdict": v.get("verdict"),
-        "findings": v.get("findings", []),
-        "warnings": v.get("warnings", []),
-        "tests": v.get("tests", []),
+        "verdict": v.verdict,
+        "findings": v.findings,
+        "warnings": v.warnings,
+        "tests": v.tests,
         "causes": causes,
         "nrmse": nrmse,
-        "nrmse_definition": v.get("nrmse_definition", ""),
+        "nrmse_definition": v.change_nrmse_definition,
         "ranking": ranking,
         "calibration": calibration,
         "side_by_side": side,
@@ -92,25 +98,25 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
 def validation_figures(run, figures: FigureList, curves) -> list:
     """Add each validated test's overlays to ``figures``: the frequency deviation (closed
     loop tests), the gate and the electric power, measured and simulated."""
-    v = run.validation
+    v = curves.validation
     out = []
-    for n in v.get("tests", []):
-        overlay = curves.overlay(int(n))
+    for n in v.tests:
+        overlay = curves.overlay(n)
         if overlay is None:
             continue
         t = overlay.time_s
-        test = run.plan.test(int(n))
+        test = run.plan.test(n)
         for sig, what, ylabel in VALIDATION_SIGNALS:
             if (sig, "measured") not in overlay.columns or (
                     sig == "freq_dev" and test.mode != "closed_loop"):
                 continue
             series = []
             for label, key, color, dash, width in OVERLAY_CURVES:
-                if (sig, key) in overlay.columns and not (key == "extended" and not v.get("causes")):
+                if (sig, key) in overlay.columns and not (key == "extended" and not v.causes):
                     series.append(_s(label, t, overlay.columns[sig, key], color, dash, width))
             out.append(figures.time_plot(
                 f"fig-val-t{n}-{sig.lower()}",
                 f"Test #{n}. Test and simulations: {what}",
                 series, ylabel, start_s=test.start_s,
-                window=figure_window(test, run.analysis(int(n)), float(t[-1]))))
+                window=figure_window(test, run.analysis(n), float(t[-1]))))
     return out
