@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 from plan.cases import short_plan
 
@@ -230,6 +231,14 @@ def test_validation_keeps_the_earlier_one_and_marks_reports_stale(run):
     third = _fake_validation(run, [4])
     assert "kept as validation-2.json" in third["replaced"]
     assert not [p for p in run.iterdir() if ".partial-" in p.name]
+
+
+def test_the_overlays_hold_the_mechanical_power_of_a_closed_loop_test(run):
+    # the report's "Mechanical power and load" figure draws the models' Sim_pmec from them
+    _fake_validation(run, [1, 4])
+    columns = pd.read_csv(run / "validation" / "4.csv").columns
+    for label in ("measured", "plan", "extended", "classical"):
+        assert f"Sim_pmec_{label}_pu" in columns and f"Sim_pelec_{label}_pu" in columns
 
 
 def test_own_files_are_only_those_recorded_unchanged(run):

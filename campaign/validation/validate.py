@@ -49,7 +49,7 @@ from .records import (
 )
 from .replay import replay
 
-OVERLAY_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pelec")
+OVERLAY_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pmec", "Sim_pelec")
 """The signals of a validation overlay (``validation/<N>.csv``) that the test recorded: the
 report's validation figures and its closed loop figures (Figures 18-20) draw them."""
 
