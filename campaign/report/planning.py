@@ -18,15 +18,15 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..procedures import PROCEDURES
 from .errors import ReportError
 
 SETTLING_MARGIN_MIN = 5.0
 """Margin after each record [min]: the unit settles back, the record is checked. The plan has
 no key for it."""
 
-OPEN_LOOP_PANEL = {"frequency_step": "Step", "frequency_ramp": "Ramp",
-                   "frequency_sweep": "Sweep", "sinus": "Sinus", "gate_ramp": "Gate ramp",
-                   "file": "File"}
+OPEN_LOOP_PANEL = {p.kind: p.panel for p in PROCEDURES if p.kind != "load_step"}
+"""The open-loop disturbance's name on the controller panel (its procedure's)."""
 
 
 @dataclass

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...procedures import drive, figure_kinds
 from ..style import COLORS
 from .figure_list import BodeCurve, FigureJob, FigureList
 from .figure_list import series as _s
@@ -34,34 +35,14 @@ from .words import FREQ_LABEL, POWER_LABEL, STROKE_LABEL
 
 
 def driver(test) -> str:
-    """What drives a test: 'frequency', 'gate' or 'load'."""
-    d = test.disturbance
-    if d.kind == "file":
-        return d.target
-    if d.kind == "gate_ramp":
-        return "gate"
-    if d.kind == "load_step":
-        return "load"
-    return "frequency"
+    """What drives a test: 'frequency', 'gate' or 'load' (its procedure's)."""
+    return drive(test.disturbance).name
 
 
 def test_figure_kinds(test) -> list[str]:
     """The figures a test of this kind gets, by name, before any is left out for a missing
-    signal (see the module's table)."""
-    kind, drive = test.disturbance.kind, driver(test)
-    if kind == "frequency_sweep":
-        return ["injected", "bode"]
-    if kind == "sinus":
-        return ["injected", "pid_gate", "power_estimate"]
-    if drive == "gate":
-        return ["gate_power"]
-    if drive == "load":
-        names = ["freq", "gate", "power_estimate", "overlay_freq", "overlay_gate",
-                 "overlay_power"]
-        if test.pss:
-            names += ["pss_power", "pss_freq"]
-        return names
-    return ["injected", "pid_gate", "power"]
+    signal (its procedure's, :func:`campaign.procedures.figure_kinds`)."""
+    return figure_kinds(test)
 
 
 def figure_window(test, res, t_end) -> tuple[float, float]:
