@@ -15,10 +15,15 @@ import pytest
 from plan.cases import leftovers, short_plan
 
 CHILD = """\
+import signal
 import sys
 import time
 
 import campaign.runner as runner
+
+# a test runner started in the background (nohup ... &) passes SIGINT on ignored, and Python
+# then keeps it ignored: the child answers Ctrl-C as a terminal's process does
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 real = runner.write_trace
 
