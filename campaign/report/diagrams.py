@@ -138,11 +138,14 @@ def turbine_diagram(water_starting_time_s: float, phi_pu: float, a12: float, ab2
 def governor_diagram(kp: float, ki_per_s: float, kd_s: float, derivative_filter_s: float,
                      permanent_droop_pu: float, feedback: str, frequency_transducer_s: float,
                      dead_band_pu: float, output_min_pu: float, output_max_pu: float,
-                     power_transducer_s: float = 0.0) -> Figure:
+                     power_transducer_s: float = 0.0, frequency_blocks=()) -> Figure:
     """The PID speed governor (Figure 5) with the plan's settings.
 
     Parameters
     ----------
+    frequency_blocks : sequence of str
+        Blocks drawn after the frequency transducer (the model extensions that act on the
+        frequency into the governor).
     feedback : {'gate', 'pid_output', 'power'}
         The permanent droop's feedback signal.
     """
@@ -153,8 +156,14 @@ def governor_diagram(kp: float, ki_per_s: float, kd_s: float, derivative_filter_
         y, y_fb = 3.5, 1.3
         c.arrow([(0.1, y), (0.7, y)], "Δf")
         _, r, _, _ = c.block(1.75, y, f"1 / (1 + Tf·s)\nTf = {frequency_transducer_s:g} s")
-        c.arrow([(r, y), (3.1, y)])
-        _, r, _, _ = c.block(3.85, y, f"dead band\n±{dead_band_pu:g} pu")
+        r_tf = r
+        for text in frequency_blocks:
+            width = 0.115 * max(len(t) for t in text.split("\n")) + 0.4
+            c.arrow([(r, y), (r + 0.35, y)])
+            _, r, _, _ = c.block(r + 0.35 + width / 2, y, text, w=width)
+        shift = r - r_tf  # what the extensions' blocks take
+        c.arrow([(r, y), (3.1 + shift, y)])
+        _, r, _, _ = c.block(3.85 + shift, y, f"dead band\n±{dead_band_pu:g} pu")
         x_s = r + 0.55
         c.arrow([(r, y), (x_s - 0.22, y)])
         c.summer(x_s, y, {"w": "−", "n": "−", "s": "−"})
@@ -168,8 +177,9 @@ def governor_diagram(kp: float, ki_per_s: float, kd_s: float, derivative_filter_
         l2, r2, _, _ = c.block(x_lim, y, f"limits\n{output_min_pu:g} … {output_max_pu:g}")
         c.arrow([(r, y), (l2, y)])
         c.arrow([(r2, y), (14.9, y)], "u: PID output")
-        c.text(14.9, y - 0.3, "to the servomotor (Figure 6)", ha="right", va="top",
-               fontsize=6, color=COLORS["load"])
+        # below the limits block when the extensions' blocks push it under the text
+        c.text(14.9, y - (0.55 if shift > 0 else 0.3), "to the servomotor (Figure 6)",
+               ha="right", va="top", fontsize=6, color=COLORS["load"])
         # the droop's feedback, right to left
         x_fs = x_pid + 0.9
         if feedback == "power" and power_transducer_s > 0:
@@ -190,19 +200,27 @@ def governor_diagram(kp: float, ki_per_s: float, kd_s: float, derivative_filter_
 def servo_diagram(valve_gain_per_s: float, valve_time_constant_s: float,
                   opening_rate_pu_per_s: float, closing_rate_pu_per_s: float,
                   position_min_pu: float, position_max_pu: float, tabulated_valve: bool,
-                  dead_time_s: float = 0.0, backlash_pu: float = 0.0) -> Figure:
-    """The gate servomotor chain (Figure 6): position loop, valve, rate and position limits."""
-    blocks = []
+                  dead_time_s: float = 0.0, backlash_pu: float = 0.0, command_blocks=(),
+                  water_blocks=()) -> Figure:
+    """The gate servomotor chain (Figure 6): position loop, valve, rate and position limits.
+
+    ``command_blocks`` are drawn before the position loop and ``water_blocks`` after the
+    servomotor (the model extensions that act there); ``dead_time_s`` and ``backlash_pu``
+    add the two classical ones.
+    """
+    command_blocks = list(command_blocks)
+    water_blocks = list(water_blocks)
     if dead_time_s > 0:
-        blocks.append(f"dead time\n{dead_time_s:g} s")
-    blocks.append("Σ")
+        command_blocks.insert(0, f"dead time\n{dead_time_s:g} s")
+    if backlash_pu > 0:
+        water_blocks.append(f"backlash\n{backlash_pu:g} pu")
+    blocks = command_blocks + ["Σ"]
     blocks += [f"Kv\n{valve_gain_per_s:g} /s",
                f"1 / (1 + Tv·s)\nTv = {valve_time_constant_s:g} s",
                ("valve curve (Figure 7)\n" if tabulated_valve else "rate limits\n")
                + f"+{opening_rate_pu_per_s:g} / −{closing_rate_pu_per_s:g} pu/s",
                f"1/s\nlimits {position_min_pu:g} … {position_max_pu:g}"]
-    if backlash_pu > 0:
-        blocks.append(f"backlash\n{backlash_pu:g} pu")
+    blocks += water_blocks
     with house_style():
         c = _Canvas(15.0, 3.0, 1.6)
         y = 1.9
@@ -211,7 +229,7 @@ def servo_diagram(valve_gain_per_s: float, valve_time_constant_s: float,
         x_sum = None
         for text in blocks:
             if text == "Σ":
-                if x_sum is None and dead_time_s > 0:
+                if x_sum is None and command_blocks:
                     c.arrow([(x, y), (x + 0.45, y)])
                     x += 0.45
                 x_sum = x + 0.22

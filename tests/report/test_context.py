@@ -174,3 +174,17 @@ def test_every_extension_switched_on_adds_its_settings_rows(plan):
                  if r not in [x for t in off.values() for x in t]]
         assert added == e.settings(e.on, plan), e.key
         assert all(len(r) == 3 and r[1] for r in added), e.key
+
+
+def test_the_extensions_switched_on_add_their_blocks_to_their_points_diagram(plan):
+    from campaign.model.extensions import REGISTRY
+    from campaign.report.chapters.governor import diagram_blocks
+
+    for point in ("governor_frequency", "servo_command", "gate_to_water"):
+        assert diagram_blocks(plan, point) == []
+    for e in REGISTRY:
+        if e.diagram is None:
+            continue
+        on = plan.model_copy(update={"extensions": plan.extensions.model_copy(
+            update={e.key: e.on})})
+        assert diagram_blocks(on, e.point) == [e.diagram(e.on, plan)], e.key

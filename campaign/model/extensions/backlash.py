@@ -35,6 +35,7 @@ EXTENSION = Extension(
     neutral=0.0,
     on=0.01,
     settings=lambda v, plan: [("Linkage backlash", f"{v:g}", "pu")],
+    diagram=lambda v, plan: f"backlash\n{v:g} pu",
     linear=IGNORED,
     describe="lost motion between the servomotor and the gates: the gates move only when pushed",
 )

@@ -121,6 +121,10 @@ class Extension:
     check : callable, optional
         ``check(value, plan) -> str or None``: a cross-section check (with the unit's data),
         the message naming the key when it fails.
+    diagram : callable, optional
+        ``diagram(value, plan) -> str``: the text of its block in the report's block diagram
+        of its point when it is on (the governor's for ``governor_frequency``, the
+        servomotor's for ``servo_command`` and ``gate_to_water``); none if absent.
     describe : str
         One line for the plan docs and the report: what it models.
     """
@@ -139,6 +143,7 @@ class Extension:
     linear: dict | str
     describe: str
     check: Callable | None = None
+    diagram: Callable | None = None
     extra: dict = field(default_factory=dict)
 
     def __post_init__(self):

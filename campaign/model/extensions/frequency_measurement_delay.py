@@ -48,6 +48,7 @@ EXTENSION = Extension(
     neutral=0.0,
     on=0.1,
     settings=lambda v, plan: [("Frequency measurement delay", f"{v:g}", "s")],
+    diagram=lambda v, plan: f"delay\n{v:g} s",
     linear=IGNORED,
     describe="a pure delay of the measured frequency into the governor (digital measurement)",
 )

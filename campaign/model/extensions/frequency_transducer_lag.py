@@ -39,6 +39,7 @@ EXTENSION = Extension(
     neutral=0.0,
     on=0.5,
     settings=lambda v, plan: [("Frequency transducer, extra lag", f"{v:g}", "s")],
+    diagram=lambda v, plan: f"1 / (1 + Tl·s)\nTl = {v:g} s",
     linear={"governor_frequency": _tf},
     describe="a first-order lag of the frequency measurement into the governor",
 )

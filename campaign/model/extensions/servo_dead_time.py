@@ -47,6 +47,7 @@ EXTENSION = Extension(
     neutral=0.0,
     on=0.2,
     settings=lambda v, plan: [("Dead time", f"{v:g}", "s")],
+    diagram=lambda v, plan: f"dead time\n{v:g} s",
     linear=IGNORED,
     describe="a pure delay of the PID output before the servomotor",
 )

@@ -58,6 +58,12 @@ def settings_rows(plan) -> dict[str, list[Row]]:
     return rows
 
 
+def diagram_blocks(plan, point: str) -> list[str]:
+    """The blocks the extensions switched on at ``point`` add to its block diagram."""
+    return [e.diagram(getattr(plan.extensions, e.key), plan) for e in REGISTRY
+            if e.point == point and e.diagram is not None and e.is_on(getattr(plan.extensions, e.key))]
+
+
 def pss_settings(plan) -> dict | None:
     """The PSS emulator's table: its frequency bands and its other settings (None without a
     ``pss`` section)."""
@@ -86,19 +92,21 @@ def governor_chapter(plan) -> dict:
 def governor_figures(figures: FigureList, plan) -> dict:
     """Add Figures 5-7 to ``figures``: the governor's and the servomotor's block diagrams
     and the servomotor characteristic."""
-    gov, servo, ext = plan.governor, plan.servo, plan.extensions
+    gov, servo = plan.governor, plan.servo
     figs = {}
     figs["governor"] = figures.governor_diagram(
         "fig-governor-diagram", "PID speed governor model block diagram",
         gov.kp, gov.ki_per_s, gov.kd_s, gov.derivative_filter_s,
         gov.permanent_droop_pu, gov.feedback, gov.frequency_transducer_s, gov.dead_band_pu,
-        gov.output_min_pu, gov.output_max_pu, gov.power_transducer_s)
+        gov.output_min_pu, gov.output_max_pu, gov.power_transducer_s,
+        frequency_blocks=diagram_blocks(plan, "governor_frequency"))
     vc = servo.valve_characteristic
     figs["servo"] = figures.servo_diagram(
         "fig-servo-diagram", "Gate servomotor model",
         servo.valve_gain_per_s, servo.valve_time_constant_s, servo.opening_rate_pu_per_s,
         servo.closing_rate_pu_per_s, servo.position_min_pu, servo.position_max_pu,
-        vc is not None, ext.servo_dead_time_s, ext.backlash_pu)
+        vc is not None, command_blocks=diagram_blocks(plan, "servo_command"),
+        water_blocks=diagram_blocks(plan, "gate_to_water"))
     if vc is not None:
         opening, speed = np.asarray(vc.opening_pu), np.asarray(vc.speed_pu_per_s)
     else:
