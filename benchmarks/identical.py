@@ -18,16 +18,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 PLAN = ROOT / "plans" / "example.yaml"
 
-EXTENSIONS = {
-    "servo_dead_time_s": 0.2,
-    "backlash_pu": 0.002,
-    "elastic_water_column": {"wave_travel_time_s": 0.25, "segments": 10},
-    "surge_tank": {"tunnel_length_m": 2000, "tunnel_area_m2": 50, "tank_area_m2": 300,
-                   "tunnel_head_loss_m": 0.5},
-    "tailwater_rise": {"rise_m_per_m3s": 0.005, "lag_s": 20},
-    "power_transducer_lag_s": 0.05,
-    "frequency_transducer_lag_s": 0.05,
-}
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from simulator import EXTENSIONS  # noqa: E402  (the benchmark's "every extension")
 
 
 def _cases():

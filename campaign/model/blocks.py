@@ -124,3 +124,20 @@ def delay_ring(array, first, length, write_index, value, delay_steps):
     if i1 < 0:
         i1 += length
     return (1.0 - frac) * array[first + i0] + frac * array[first + i1]
+
+
+@compiled
+def indexed_delay(state, value, delay_steps):
+    """:func:`delay_ring` on ``state`` = [write index, ring buffer...], advancing the index.
+
+    The state of a pure delay in the simulator's loop (a servomotor's or a measurement's dead
+    time): one array, the write index kept in its first entry.
+    """
+    n = state.shape[0] - 1
+    widx = int(state[0])
+    y = delay_ring(state, 1, n, widx, value, delay_steps)
+    widx += 1
+    if widx == n:
+        widx = 0
+    state[0] = widx
+    return y

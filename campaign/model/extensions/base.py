@@ -160,6 +160,13 @@ class Extension:
         return value is not None and value != 0
 
 
+def lag_tf(time_constant_s: float):
+    """1 / (1 + T s) as (num, den) in s, or 1 without a lag (an extension's ``linear``)."""
+    if time_constant_s <= 0:
+        return np.array([1.0]), np.array([1.0])
+    return np.array([1.0]), np.array([time_constant_s, 1.0])
+
+
 def no_state(packed: dict, packing: Packing) -> np.ndarray:
     """The :attr:`Extension.initial_state` of a stateless extension."""
     return np.zeros(0)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from ..blocks import delay_ring
+from ..blocks import indexed_delay
 from ..jit import compiled
 from .base import IGNORED, Extension
 
@@ -25,14 +25,7 @@ def initial_state(packed, k):
 @compiled
 def step(q, s, dt, f):
     """The frequency ``q[DELAY_STEPS]`` steps ago; ``s`` is [write index, ring buffer]."""
-    n = s.shape[0] - 1
-    widx = int(s[0])
-    y = delay_ring(s, 1, n, widx, f, q[DELAY_STEPS])
-    widx += 1
-    if widx == n:
-        widx = 0
-    s[0] = widx
-    return y
+    return indexed_delay(s, f, q[DELAY_STEPS])
 
 
 EXTENSION = Extension(

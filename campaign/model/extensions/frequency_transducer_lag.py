@@ -7,7 +7,7 @@ from pydantic import Field
 
 from ..blocks import lag_gain, lag_step
 from ..jit import compiled
-from .base import Extension
+from .base import Extension, lag_tf
 
 GAIN = 0  # slot: the lag's update gain over one step
 
@@ -17,13 +17,6 @@ def step(q, s, dt, f):
     """The frequency the governor sees; ``s[0]`` is the lag's state."""
     s[0] = lag_step(s[0], f, q[GAIN])
     return s[0]
-
-
-def _tf(value):
-    """1 / (1 + T s), or 1 without a lag."""
-    if value <= 0:
-        return np.array([1.0]), np.array([1.0])
-    return np.array([1.0]), np.array([value, 1.0])
 
 
 EXTENSION = Extension(
@@ -40,6 +33,6 @@ EXTENSION = Extension(
     on=0.5,
     settings=lambda v, plan: [("Frequency transducer, extra lag", f"{v:g}", "s")],
     diagram=lambda v, plan: f"1 / (1 + Tl·s)\nTl = {v:g} s",
-    linear={"governor_frequency": _tf},
+    linear={"governor_frequency": lag_tf},
     describe="a first-order lag of the frequency measurement into the governor",
 )

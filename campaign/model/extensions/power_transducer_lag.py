@@ -7,7 +7,7 @@ from pydantic import Field
 
 from ..blocks import lag_gain, lag_step
 from ..jit import compiled
-from .base import Extension
+from .base import Extension, lag_tf
 
 GAIN = 0  # slot: the lag's update gain over one step
 
@@ -17,13 +17,6 @@ def step(q, s, dt, pe):
     """The measured power; ``s[0]`` is the lag's state."""
     s[0] = lag_step(s[0], pe, q[GAIN])
     return s[0]
-
-
-def _tf(value):
-    """1 / (1 + T s), or 1 without a lag."""
-    if value <= 0:
-        return np.array([1.0]), np.array([1.0])
-    return np.array([1.0]), np.array([value, 1.0])
 
 
 EXTENSION = Extension(
@@ -39,6 +32,6 @@ EXTENSION = Extension(
     neutral=0.0,
     on=0.5,
     settings=lambda v, plan: [("Power transducer, extra lag", f"{v:g}", "s")],
-    linear={"measured_power": _tf},
+    linear={"measured_power": lag_tf},
     describe="a first-order lag of the power measurement (recorded and fed back)",
 )

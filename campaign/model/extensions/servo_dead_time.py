@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from ..blocks import delay_ring
+from ..blocks import indexed_delay
 from ..jit import compiled
 from .base import IGNORED, Extension
 
@@ -24,14 +24,7 @@ def initial_state(packed, k):
 @compiled
 def step(q, s, dt, u):
     """The command ``q[DEAD_STEPS]`` steps ago; ``s`` is [write index, ring buffer]."""
-    n = s.shape[0] - 1
-    widx = int(s[0])
-    y = delay_ring(s, 1, n, widx, u, q[DEAD_STEPS])
-    widx += 1
-    if widx == n:
-        widx = 0
-    s[0] = widx
-    return y
+    return indexed_delay(s, u, q[DEAD_STEPS])
 
 
 EXTENSION = Extension(
