@@ -12,6 +12,7 @@ from .outcome import _outcome
 from .output import _emit_json, _plural, _print, _report_json, console
 from .progress import ProgressLine
 from .run import render_run, run_json
+from .validate import render_validation
 
 
 def example_plan() -> Path:
@@ -25,6 +26,7 @@ def demo_json(demo) -> dict:
     """What ``campaign demo --json`` prints: the folder, each run's and report's summary."""
     return {"folder": str(demo.folder), "plan": str(demo.plan),
             "runs": {source: run_json(s) for source, s in demo.runs.items()},
+            "validation": demo.validation,
             "reports": {source: _report_json(r) for source, r in demo.reports.items()},
             "notes": list(demo.notes)}
 
@@ -35,7 +37,8 @@ def demo_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print both runs' and reports' "
                                  "summaries as JSON."),
 ):
-    """Run the bundled example on the simulator and its bench recordings; render both reports."""
+    """Run the bundled example on the simulator and its bench recordings, validate the bench
+    run, render both reports."""
     with _outcome():
         plan = example_plan()
         if not as_json:
@@ -51,6 +54,9 @@ def demo_cmd(
         for source, run in data["runs"].items():
             console.rule(Text(f"{'Simulated' if source == 'sim' else 'Bench'} run"))
             render_run(run, console)
+        if demo.validation is not None:
+            console.rule(Text("Validation of the bench run"))
+            render_validation(demo.validation, console)
         for source, rep in demo.reports.items():
             _print(console, f"{'Simulation' if source == 'sim' else 'Bench'} report: ",
                    (str(rep.pdf), "bold"), f" ({_plural(rep.pages, 'page')})")

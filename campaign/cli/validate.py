@@ -43,14 +43,15 @@ def render_validation(result: dict, out: Console) -> None:
     _bullets(out, Text("-"), v.findings)
     _bullets(out, Text("warning:", style="yellow"), v.warnings)
     rows = [(str(n), sig, e) for n, sigs in v.change_nrmse.items() for sig, e in sigs.items()]
-    out.print(fit_table("NRMSE: plan's model, extended model", [[
-        Col("#", [n for n, _, _ in rows], justify="right"),
-        Col("signal", [s for _, s, _ in rows]),
-        Col("plan", [percent(e.baseline) for *_, e in rows], justify="right"),
-        Col("extended", [percent(e.extended) for *_, e in rows], justify="right"),
-        Col("gain", [percent(e.baseline - e.extended, signed=True) for *_, e in rows],
-            justify="right"),
-    ]], out.width))
+    cols = [Col("#", [n for n, _, _ in rows], justify="right"),
+            Col("signal", [s for _, s, _ in rows]),
+            Col("plan", [percent(e.baseline) for *_, e in rows], justify="right")]
+    if v.causes:  # without a cause the extended model is the plan's: no gain to show
+        cols += [Col("extended", [percent(e.extended) for *_, e in rows], justify="right"),
+                 Col("gain", [percent(e.baseline - e.extended, signed=True) for *_, e in rows],
+                     justify="right")]
+    out.print(fit_table("NRMSE: plan's model, extended model" if v.causes else
+                        "NRMSE: plan's model", [cols], out.width))
     pairs = [(n, sig, j) for n, sigs in v.judgement.items() for sig, j in sigs.items()]
     if pairs:
         inside = sum(j.baseline.within for *_, j in pairs)
@@ -72,8 +73,8 @@ def render_validation(result: dict, out: Console) -> None:
                          for r in ranking], justify="right"),
             Col("removed", [percent(r.residual_share_removed, 0) for r in ranking],
                 justify="right", drop=2),
-            Col("cross-val.", [r.cross_validation for r in ranking], justify="right",
-                drop=1),
+            Col("cross-val.", [r.cross_validation if not r.cross_validation.endswith("/0")
+                               else "-" for r in ranking], justify="right", drop=1),
             Col("kept", ["yes" if r.kept else _why_not(r.reasons) for r in ranking]),
         ]
         name = Col("hypothesis", [r.name for r in ranking])
@@ -86,6 +87,9 @@ def render_validation(result: dict, out: Console) -> None:
                                      wrap=True, cap=None)],
             [*head, stacked, *tail],
         ], out.width))
+    if any(r.delta_bic is None and r.parameters for r in ranking):
+        _print(out, "A hypothesis without ΔBIC was stopped by the screening: its parameters "
+               "are its grid's best point, not fitted.")
     written = [str(Path(v.run) / "validation.json")]
     if v.extended_plan:
         written.append(v.extended_plan)

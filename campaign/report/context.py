@@ -49,7 +49,7 @@ def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
         "settings": governor_chapter(plan),
         "model_figures": model_figures,
         "tests": tests,
-        "discussion": closing_chapters(discussion),
+        "discussion": closing_chapters(run, discussion, curves.validation),
         "validation": validation,
         "figures": figures.jobs,
     }

@@ -14,11 +14,13 @@ from ..progress import Progress, prefixed
 
 @dataclass
 class DemoOutput:
-    """The demo's folder, its runs by source (``sim``, ``bench``) and their reports."""
+    """The demo's folder, its runs by source (``sim``, ``bench``), the bench run's validation
+(``validation.json``'s content) and the reports."""
 
     folder: Path
     plan: Path
     runs: dict = field(default_factory=dict)
+    validation: dict | None = None
     reports: dict = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
 
@@ -74,11 +76,18 @@ def run_demo(out_dir=None, progress: Progress | None = None,
         for source in ("sim", "bench"):
             out.runs[source] = run_plan(plan, out=tmp / source, source=source,
                                         progress=prefixed(progress, f"{source} run: "))
+        # the bench run is validated before its report, so that the report has its
+        # validation chapter (what the simulation gets wrong, the extended model)
+        from ..validation.validate import validate_run
+
+        out.validation = validate_run(tmp / "bench",
+                                      progress=prefixed(progress, "bench validation: "))
         for source, summary in out.runs.items():
             out.reports[source] = render_report(summary.folder, templates_dir=templates_dir,
                                                 progress=prefixed(progress, f"{source} report: "))
         folder.parent.mkdir(parents=True, exist_ok=True)
         tmp.rename(folder)
+        _moved_validation(folder / "bench", out.validation)
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
@@ -87,3 +96,16 @@ def run_demo(out_dir=None, progress: Progress | None = None,
                                           discussion=folder / k / v.discussion.name)
                    for k, v in out.reports.items()}
     return out
+
+
+def _moved_validation(run_dir: Path, validation: dict) -> None:
+    """The validation's record of its run folder after the demo's folder got its final name."""
+    import json
+
+    from ..results_io import dumps
+
+    path = run_dir / "validation.json"
+    validation["run"] = str(run_dir)
+    data = json.loads(path.read_text())
+    data["run"] = str(run_dir)
+    path.write_text(dumps(data))

@@ -76,15 +76,29 @@ PROMPTS = {
 }
 """The methodology's prompts for the discussion of each kind of test."""
 
-RECOMMENDATIONS_STUB = """### Speed governor model and settings
+RECOMMENDATIONS_STUB = (
+    "campaign drafts the recommendations from the results while this section holds only this "
+    "paragraph: the draft is in the report and in drafts.md, rewritten on each render. Replace "
+    "this paragraph with your recommendations (start from drafts.md).\n")
+CONCLUSION_STUB = (
+    "campaign drafts the conclusion from the results while this section holds only this "
+    "paragraph (see drafts.md). Replace it with your conclusion.\n")
+DRAFT_STUBS = {
+    "recommendations": (RECOMMENDATIONS_STUB,
+                        "### Speed governor model and settings\n\nWrite your recommendations."
+                        "\n\n### Turbine model\n\nWrite your recommendations.\n"),
+    "conclusion": (CONCLUSION_STUB, "Write your conclusion.\n"),
+}
+"""The texts of a closing section that leave it to campaign's draft: today's stub and the
+earlier one (of run folders made before the drafts)."""
 
-Write your recommendations.
 
-### Turbine model
+def is_stub(section: str, text: str) -> bool:
+    """Whether the discussion's ``section`` (``recommendations`` or ``conclusion``) is still
+    its stub or empty: the report then shows campaign's draft."""
+    mine = " ".join(text.split())
+    return not mine or any(mine == " ".join(s.split()) for s in DRAFT_STUBS[section])
 
-Write your recommendations.
-"""
-CONCLUSION_STUB = "Write your conclusion.\n"
 
 _HEADING = re.compile(r"^##(?!#)\s*(.*?)\s*#*\s*$")
 _TEST = re.compile(r"^test\s*#\s*(\d+)\b\s*(?::\s*(.*))?$", re.IGNORECASE)

@@ -455,8 +455,18 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
             disc_path.unlink(missing_ok=True)
         raise
     record_report(run.folder, out_pdf, html_path)
+    _write_drafts(out_pdf.parent / context["discussion"]["drafts_file"],
+                  context["discussion"]["drafts"])
     return ReportOutput(out_pdf, html_path, disc_path, pages, len(jobs),
                         time.perf_counter() - t0, list(warnings))
+
+
+def _write_drafts(path: Path, drafts) -> None:
+    """The closing chapters' drafts beside the report (rewritten on each render)."""
+    try:
+        path.write_text(drafts.markdown(), encoding="utf-8")
+    except OSError as exc:
+        raise ReportError(f"{path}: cannot write the drafts ({exc.strerror})") from None
 
 
 def _check_targets(run, pdf: Path, html: Path | None, assets: Path | None, force: bool) -> None:

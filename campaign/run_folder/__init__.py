@@ -13,6 +13,7 @@ A run folder is what ``campaign run`` made, and what ``validate`` and ``report``
     validation.json        ``campaign validate``; earlier ones kept as validation-<k>.json
     validation/<N>.csv     its overlays (validation-<k>/ for the earlier ones)
     discussion.md          the engineer's discussion (``campaign report``)
+    drafts.md              the closing chapters' drafts (``campaign report``, rewritten each time)
     report.pdf             ``campaign report``
 
 A folder received from someone else is read without trusting it: every path it names must

@@ -62,7 +62,13 @@ def test_stub_written_once_then_the_engineer_text_rendered_safely(tiny_run, monk
     out = render_report(tiny_run)
     stub = out.discussion.read_text()
     assert "## Test #1:" in stub and "## Test #12:" in stub
-    assert "Write your conclusion." in pdf_text(out.pdf)
+    text = pdf_text(out.pdf)
+    # the stub's closing sections leave the chapters to campaign's drafts, marked as such
+    assert "Write your" not in text
+    assert "Recommendations (draft)" in text and "Draft written by campaign" in text
+    drafts = (tiny_run / "drafts.md").read_text()
+    assert "## Recommendations" in drafts and "## Conclusion" in drafts
+    assert "This run simulates the plan's model" in drafts
     # the tiny run's plan has no grid section: the model's defaults are flagged
     assert re.search(r"⚑ Grid reactance and damping \(power oscillation\) default used",
                      pdf_text(out.pdf))
@@ -76,7 +82,7 @@ def test_stub_written_once_then_the_engineer_text_rendered_safely(tiny_run, monk
     text = pdf_text(again.pdf)
     for marker in ("ENGINEER-TEXT-1", "ENGINEER-TEXT-12", "ENGINEER-CONCLUSION", "Keep Kp = 2"):
         assert marker in text
-    assert "Write your conclusion." not in text
+    assert "Draft written by campaign" not in text and "Recommendations (draft)" not in text
     assert "<script>alert(1)</script>" in text
     assert "[image not shown: x – http://example.com/a.png]" in text
     assert "a link (https://example.com/page)" in text

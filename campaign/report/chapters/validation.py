@@ -66,11 +66,7 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
             nrmse.append((f"#{n}", SIGNAL_TEXT.get(sig, sig), fmt_fixed(100 * e.baseline, 2),
                           fmt_fixed(100 * e.extended, 2),
                           fmt_fixed(100 * (e.baseline - e.extended), 2)))
-    ranking = [(str(r.round), r.name, fmt_fixed(r.delta_bic, 0),
-                fmt_fixed(100 * r.residual_share_removed, 0), r.cross_validation,
-                "yes" if r.kept else "; ".join(r.reasons),
-                ", ".join(f"{k} = {fmt(x)}" for k, x in r.parameters.items()))
-               for r in v.ranking]
+    ranking = [ranking_row(r) for r in v.ranking]
     judged = []  # each test's signal against the tolerance, plan's model and extended model
     for n, sigs in v.judgement.items():
         for sig, j in sigs.items():
@@ -112,6 +108,21 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
         "side_by_side": side,
         "figures": validation_figures(run, figures, curves),
     }
+
+
+def ranking_row(r) -> tuple:
+    """A hypothesis tried, as the ranking table shows it: round, name, ΔBIC, share of the
+    misfit removed [%], cross-validation (a dash when it was not run), kept or why not, and
+    its parameters: fitted, or, for a hypothesis the screening stopped (no ΔBIC), the best
+    point of its grid."""
+    params = ", ".join(f"{k} = {fmt_value(x)}" for k, x in r.parameters.items())
+    if r.delta_bic is None and params:
+        params = f"not fitted; the grid's best point: {params}"
+    wins, _, total = r.cross_validation.partition("/")
+    return (str(r.round), r.name, fmt_fixed(r.delta_bic, 0),
+            fmt_fixed(100 * r.residual_share_removed, 0),
+            r.cross_validation if total not in ("", "0") else "–",
+            "yes" if r.kept else "; ".join(r.reasons), params)
 
 
 def _pct(x) -> str:
