@@ -130,9 +130,15 @@ def test_demo_at_80_columns_writes_both_runs(demo, workdir):
         known |= ids
         for label in labels:
             assert any(label in line for line in drawn.lines), label
+    # the demo validates its bench run before the bench report, and prints the verdict
+    validation = json.loads((out / "bench" / "validation.json").read_text())
+    assert validation["run"] == str(out / "bench") or validation["run"].endswith("demo/bench")
+    known |= identifiers(json.dumps(validation))
     assert_drawn_at_80(drawn, known | identifiers(workdir))
-    assert_clock_ran(drawn, ["sim run: Simulating", "bench report: Layout"])
+    assert_clock_ran(drawn, ["sim run: Simulating", "bench validation: Diagnosis",
+                             "bench report: Layout"])
     text = "\n".join(drawn.lines)
+    assert f"Verdict: {validation['verdict']}" in text
     assert "Run folder: demo/sim" in text and "Run folder: demo/bench" in text
     assert "Bench report: demo/bench/report.pdf" in text
     assert sorted(p.name for p in workdir.iterdir() if p.name.startswith((".demo", "demo"))) \

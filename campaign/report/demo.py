@@ -14,15 +14,15 @@ from ..progress import Progress, prefixed
 
 @dataclass
 class DemoOutput:
-    """The demo's folder, its runs by source (``sim``, ``bench``), the bench run's validation
-(``validation.json``'s content) and the reports."""
+    """The demo's folder, its runs by source (``sim``, ``bench``), their reports, and the bench
+run's validation (``validation.json``'s content)."""
 
     folder: Path
     plan: Path
     runs: dict = field(default_factory=dict)
-    validation: dict | None = None
     reports: dict = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    validation: dict | None = None
 
 
 def example_plan() -> Path:
