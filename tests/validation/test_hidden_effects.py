@@ -487,3 +487,14 @@ def test_the_validation_chapter_renders_in_the_report(campaign_of):
     assert "servo_dead_time" in text and "dead_time_s" in text
     assert "Hypotheses tried" in text and "Tests and simulations" in text
     assert "measured and simulated on the plan's model" in text
+    # the hypotheses table has a row for every hypothesis tried
+    ranking = json.loads((run / "validation.json").read_text())["ranking"]
+    table = text[text.index("Every hypothesis tried"):]
+    flat = "".join(table.split())
+    for trial in ranking:
+        assert "".join(trial["name"].split()) in flat, trial["name"]
+    assert len(ranking) >= 10
+    # the drafted recommendations hand over the extended model with the cause found
+    closing = " ".join(text[text.rindex("Recommendations (draft)"):].split())
+    assert "Hand over the plan's model extended with servo_dead_time (dead_time_s = " in closing
+    assert "Write your" not in text
