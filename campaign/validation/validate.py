@@ -250,7 +250,15 @@ def _findings(diag: Diagnosis, evidence: dict, numbers) -> list[str]:
         uncertainty = diag.uncertainty.get(name, {})
         params = ", ".join(f"{k} = {v:.4g} +/- {uncertainty.get(k, float('nan')):.2g}"
                            for k, v in values.items())
-        out.append(f"Cause: {name} ({params}). {evidence[name]}")
+        kept = [t for t in diag.trials if t.name == name and t.kept]
+        support = ""
+        if kept:
+            t = kept[-1]
+            support = (f" It removes {100 * t.excess_share:.0f} % of the misfit beyond the "
+                       f"noise (BIC {t.delta_bic:+.0f}")
+            support += (f"; better on {t.cv_wins} of {t.cv_tests} tests left out in turn)."
+                        if t.cv_tests else ").")
+        out.append(f"Cause: {name} ({params}). {evidence[name]}{support}")
     if diag.causes and diag.remainder:
         where = ", ".join(f"{r['signal']} in Test #{r['test']}" for r in diag.remainder[:4])
         out.append(f"A remainder that no hypothesis of the library explains: {where} "
