@@ -29,6 +29,7 @@ import campaign.cli
 import campaign.plan
 import campaign.report
 import campaign.report.demo
+import campaign.report.render
 import campaign.runner
 import campaign.validation.validate
 from campaign.cli import app, plan_summary
@@ -82,7 +83,29 @@ def test_plan_lists_the_tests():
         row = re.search(rf"^ *{t['number']} .*$", table, re.M)[0]
         assert t["amplitude"] in row and f"{t['stroke_pct_computed']:.1f}" in row
     assert max(len(line) for line in result.out.splitlines()) <= 80
-    assert len(result.out.splitlines()) < 60  # 16 tests: not 118 lines of 4-character columns
+    # 16 tests: not 118 lines of 4-character columns (the stroke warnings after them)
+    assert len(result.out.split("\nwarning: ")[0].splitlines()) < 60
+    # in the planning's order: day by day, Day 1 small to large
+    assert [n for n in rows if rows[n] == 1] == [9, 8, 1, 7, 11, 10, 13, 12]
+    assert list(rows.values()) == sorted(rows.values())
+
+
+def test_plan_warns_of_a_planned_stroke_far_from_the_models():
+    result = invoke("plan", EXAMPLE)
+    assert result.exit_code == 0, result.output
+    assert result.stderr == ""
+    warnings = [" ".join(w.split()) for w in result.out.split("\nwarning: ")[1:]]
+    assert warnings == [
+        f"Test #{n}: planned initial stroke 76.0 %, model 68.4 % at 81 MW and 66 m gross head "
+        "(7.6 points apart, more than 3): check the stroke calibration or the turbine "
+        "characteristic before the test" for n in (5, 6)]
+    table = result.out.split("\nwarning: ")[0]
+    for n in (5, 6):
+        assert re.search(rf"^ *{n} .*76\.0/68\.4!", table, re.M)
+    assert re.search(r"^ *4 .*79\.0/78\.0(?!!)", table, re.M)  # within 3 points: no mark
+    summary = plan_summary(EXAMPLE)
+    assert summary["warnings"] == warnings
+    assert [t["number"] for t in summary["tests"] if t["stroke_warning"]] == [5, 6]
 
 
 def test_plan_json_equals_the_library_call():
@@ -399,11 +422,30 @@ def test_planning_json_equals_the_library_call(tmp_path, monkeypatch):
         return returned[-1]
 
     monkeypatch.setattr(campaign.report, "render_planning", render_planning)
+    # this checkout's templates (an editable install maps campaign.templates to its own)
+    monkeypatch.setattr(campaign.report.render, "default_templates_dir",
+                        lambda: Path(__file__).resolve().parents[1] / "templates")
     result = invoke("plan", short_plan(tmp_path), "--print", tmp_path / "p.pdf", "--json")
     assert result.exit_code == 0, result.output
     printed = json.loads(result.stdout)
     assert printed["pdf"] == str(tmp_path / "p.pdf") and printed["pages"] == returned[0].pages
     assert printed["seconds"] == returned[0].seconds
+    assert printed["warnings"] == returned[0].warnings
+
+
+def test_planning_prints_the_stroke_warnings(tmp_path, monkeypatch):
+    monkeypatch.setattr(campaign.report.render, "default_templates_dir",
+                        lambda: Path(__file__).resolve().parents[1] / "templates")
+    data = EXAMPLE.read_text().replace("stroke_pct: 79, gross_head_m: 61", "stroke_pct: 70, "
+                                       "gross_head_m: 61")
+    plan = tmp_path / "plan.yaml"
+    plan.write_text(data)
+    result = invoke("plan", plan, "--print", tmp_path / "p.pdf")
+    assert result.exit_code == 0, result.output
+    lines = [" ".join(w.split()) for w in result.out.split("\nwarning: ")[1:]]
+    assert [w.split(":")[0] for w in lines] == ["Test #4", "Test #5", "Test #6"]
+    assert lines[0].startswith("Test #4: planned initial stroke 70.0 %, model 78.0 % at 81 MW "
+                               "and 61 m gross head (8.0 points apart")
 
 
 # ----------------------------------------------------------------- --help, --version

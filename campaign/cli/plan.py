@@ -8,11 +8,21 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
+from rich.text import Text
 
 from ..errors import CampaignError, SimulationError
 from ..procedures import PROCEDURES, procedure
 from .outcome import _outcome
-from .output import Col, _emit_json, _plural, _print, _report_json, console, fit_table
+from .output import (
+    Col,
+    _bullets,
+    _emit_json,
+    _plural,
+    _print,
+    _report_json,
+    console,
+    fit_table,
+)
 from .progress import ProgressLine
 
 DISTURBANCE_LABELS = {p.kind: p.label for p in PROCEDURES}
@@ -26,20 +36,30 @@ def amplitude_text(disturbance) -> str:
 
 
 def plan_summary(plan_path: Path) -> dict:
-    """Validate a plan and compute what the summary shows (used by ``campaign plan``)."""
+    """Validate a plan and compute what the summary shows (used by ``campaign plan``).
+
+    ``warnings`` (and each test's ``stroke_warning``): the tests whose planned initial stroke
+    is more than :data:`campaign.report.planning.STROKE_TOLERANCE_PCT` points from the
+    model's (:func:`campaign.report.planning.stroke_check`), warnings and not errors.
+    """
     from ..plan import load_plan
-    from ..report.planning import plan_days
+    from ..report.planning import plan_days, planned_power_mw, stroke_check
     from ..simulator import initial_conditions
 
     plan = load_plan(plan_path)
     u = plan.unit
-    planned_day = {p.test.number: d.number for d in plan_days(plan) for p in d.tests}
-    tests = []
+    planned = {p.test.number: (d.number, i + 1) for d in plan_days(plan)
+               for i, p in enumerate(d.tests)}
+    tests, warnings = [], []
     for t in plan.tests:
         try:
             ic, _ = initial_conditions(plan, t)
         except SimulationError as exc:
             raise SimulationError(f"{plan_path}: {exc}") from None
+        warning = stroke_check(t.number, ic.stroke_pct_planned, ic.stroke_pct,
+                               planned_power_mw(t, ic), ic.gross_head_m)
+        if warning is not None:
+            warnings.append(warning.text)
         tests.append({
             "number": t.number,
             "title": t.title,
@@ -49,12 +69,14 @@ def plan_summary(plan_path: Path) -> dict:
             "disturbance_parameters": t.disturbance.model_dump(mode="json"),
             "amplitude": amplitude_text(t.disturbance),
             "day": t.day,
-            "planned_day": planned_day[t.number],
+            "planned_day": planned[t.number][0],
+            "planned_place": planned[t.number][1],
             "duration_s": t.duration_s,
             "power_mw": ic.power_mw,
             "gross_head_m": ic.gross_head_m,
             "stroke_pct_planned": ic.stroke_pct_planned,
             "stroke_pct_computed": ic.stroke_pct,
+            "stroke_warning": None if warning is None else warning.text,
             "net_head_m": ic.net_head_m,
             "flow_m3s": ic.flow_m3s,
             "pss": t.pss,
@@ -77,6 +99,7 @@ def plan_summary(plan_path: Path) -> dict:
             "characteristics": "polynomial" if u.characteristics.polynomial else "table",
         },
         "tests": tests,
+        "warnings": warnings,
     }
 
 
@@ -95,8 +118,10 @@ PREPARATION_ROWS = [
 
 
 def render_plan(summary: dict, out: Console) -> None:
-    """The plan's summary: campaign, preparation data, the tests table."""
-    c, u, tests = summary["campaign"], summary["unit"], summary["tests"]
+    """The plan's summary: campaign, preparation data, the tests table in the planning's
+    order (:func:`campaign.report.planning.plan_days`), the stroke warnings."""
+    c, u = summary["campaign"], summary["unit"]
+    tests = sorted(summary["tests"], key=lambda t: (t["planned_day"], t["planned_place"]))
     _print(out, (str(c["title"]), "bold"), f" - {c['plant']}, {c['unit']}")
     _print(out, f"{_plural(c['days'], 'day')} of {c['hours_per_day']:g} h from "
                 f"{c['start_date']}, engineer {c['engineer']}")
@@ -116,7 +141,8 @@ def render_plan(summary: dict, out: Console) -> None:
 
     def stroke(t):
         planned = t["stroke_pct_planned"]
-        return f"{'-' if planned is None else f'{planned:.1f}'}/{t['stroke_pct_computed']:.1f}"
+        text = f"{'-' if planned is None else f'{planned:.1f}'}/{t['stroke_pct_computed']:.1f}"
+        return Text(text + "!", style="yellow") if t["stroke_warning"] else text
 
     columns = [
         Col("#", [str(t["number"]) for t in tests], justify="right"),
@@ -132,8 +158,9 @@ def render_plan(summary: dict, out: Console) -> None:
         Col("stroke %", [stroke(t) for t in tests], justify="right", drop=3),
         Col("s", [f"{t['duration_s']:g}" for t in tests], justify="right", drop=5),
     ]
-    out.print(fit_table("Tests, their day and initial conditions (stroke: as planned/from "
-                        "the model)", [columns], out.width))
+    out.print(fit_table("Tests, their day and initial conditions (in order; stroke: "
+                        "planned/model)", [columns], out.width))
+    _bullets(out, Text("warning:", style="yellow"), summary["warnings"])
 
 
 def plan_cmd(
@@ -167,6 +194,7 @@ def plan_cmd(
             else:
                 _print(console, "Planning: ", (str(result.pdf), "bold"),
                        f" ({_plural(result.pages, 'page')})")
+                _bullets(console, Text("warning:", style="yellow"), list(result.warnings))
             return
         summary = plan_summary(plan)
         if as_json:
