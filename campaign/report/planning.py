@@ -11,9 +11,10 @@ The order follows the methodology's own rules (:data:`RULES`, printed on the fir
 
 1. A test with a ``day`` stays on that day; the others fill the days in the order below, each
    into the first day with room left.
-2. Tests at one gross head together: the reservoir level is not a bench setting. A day's
-   heads come in the order of their first test by the rules below, so that the head changes
-   as few times as possible.
+2. Tests at one gross head together: the reservoir level is not a bench setting, so a day
+   changes head as few times as possible. The plan's gross head (``unit.gross_head_m``, the
+   level expected) first, then the other heads, the nearest to it first (a reservoir's level
+   moves gradually), the lower of two as near.
 3. At one head, the methodology's sequence (:data:`SEQUENCE`): the open-loop frequency
    steps, frequency ramps, gate-control ramps, the frequency sweep and the sinus (6.3), then
    the closed-loop load steps (6.4), the tests with the PSS emulation last (6.5).
@@ -70,8 +71,8 @@ the registry's order (:data:`campaign.procedures.PROCEDURES`)."""
 RULES: tuple[str, ...] = (
     "A test with a day in the plan stays on that day; the others fill the first day with "
     "room, taken in the order below.",
-    "Tests at one gross head together (the reservoir level is not a bench setting): a day's "
-    "heads in the order of their first test, as few head changes as possible.",
+    "Tests at one gross head together (the reservoir level is not a bench setting): the "
+    "plan's gross head first, then the other heads, the nearest first.",
     "At one head, the methodology's sequence: open-loop frequency steps, frequency ramps, "
     "gate-control ramps, sweep, sinus (6.3), then closed-loop load steps (6.4), PSS "
     "emulation last (6.5).",
@@ -152,8 +153,9 @@ def order_key(plan, test) -> tuple:
 
 def order_tests(plan, tests) -> list:
     """Tests in the planning's order (rules 2-6 of the module's docstring): grouped by gross
-    head, the groups in the order of their first test by :func:`order_key`, each group by
-    :func:`order_key`. The same tests in any order give the same list.
+    head, the plan's gross head first, then the others by their distance from it (the lower
+    of two as far), each group by :func:`order_key`. The same tests in any order give the
+    same list.
 
     Parameters
     ----------
@@ -166,10 +168,12 @@ def order_tests(plan, tests) -> list:
     -------
     list of Test
     """
+    h0 = round(float(plan.unit.gross_head_m), 3)
     groups: dict[float, list] = {}
     for t in sorted(tests, key=lambda t: order_key(plan, t)):
         groups.setdefault(round(head_m(plan, t), 3), []).append(t)
-    return [t for group in groups.values() for t in group]
+    heads = sorted(groups, key=lambda h: (abs(h - h0), h))
+    return [t for h in heads for t in groups[h]]
 
 
 def head_changes(plan, tests) -> int:

@@ -125,11 +125,25 @@ def test_heads_together_settings_and_pss_after_the_plans(tmp_path):
 
     plan = example_plan(tmp_path, change)
     day3 = [p.test for p in plan_days(plan)[2].tests]
-    # 66 m first (its first test, -1 %, is the smallest at the plan's settings): -1 %, +5 %,
-    # the PSS test; then 61 m: -5 %, +5 %, then the Kp = 3 repeat (+1 %)
-    assert [t.number for t in day3] == [15, 6, 5, 16, 4, 14]
+    # the plan's 61 m first: -5 %, +5 %, then the Kp = 3 repeat (+1 %); then 66 m: -1 %,
+    # +5 %, the PSS test last
+    assert [t.number for t in day3] == [16, 4, 14, 15, 6, 5]
     assert head_changes(plan, day3) == 1
     assert order_tests(plan, reversed(day3)) == day3
+
+
+def test_the_plans_head_first_then_the_nearest(tmp_path):
+    heads = {1: 66, 7: 58, 8: 61, 9: 64, 10: 55}  # the plan's head is 61 m
+
+    def change(data):
+        for t in data["tests"]:
+            if t["number"] in heads:
+                t["operating_point"]["gross_head_m"] = heads[t["number"]]
+
+    plan = example_plan(tmp_path, change)
+    tests = [plan.test(n) for n in heads]
+    # 58 and 64 m as near: the lower first
+    assert [head_m(plan, t) for t in order_tests(plan, tests)] == [61, 58, 64, 66, 55]
 
 
 def test_a_pair_of_one_size_together_negative_first(tmp_path):
@@ -213,8 +227,8 @@ def test_first_page_then_one_page_per_day(tmp_path):
     days = plan_days(plan)
     for page, day in zip(day_pages, days, strict=True):
         assert f"Day {day.number}: " in page and day.date.isoformat() in page
-        shown = [int(n) for n in re.findall(r"\d:\d\d–\d+:\d\d \d+ min \([\d.]+ \+ [\d.]+ \+ "
-                                             r"[\d.]+\) #(\d+) ", page)]
+        shown = [int(n) for n in re.findall(r"\d:\d\d–\d+:\d\d \d+ min: [\d.]+ \+ [\d.]+ \+ "
+                                             r"[\d.]+ #(\d+) ", page)]
         assert shown == numbers(day)
         assert "Recorded (fill in)" in page
         for column in RECORD_COLUMNS:
