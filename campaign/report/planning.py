@@ -73,9 +73,8 @@ RULES: tuple[str, ...] = (
     "room, taken in the order below.",
     "Tests at one gross head together (the reservoir level is not a bench setting): the "
     "plan's gross head first, then the other heads, the nearest first.",
-    "At one head, the methodology's sequence: open-loop frequency steps, frequency ramps, "
-    "gate-control ramps, sweep, sinus (6.3), then closed-loop load steps (6.4), PSS "
-    "emulation last (6.5).",
+    "At one head, the methodology's sequence: frequency steps, frequency ramps, gate-control "
+    "ramps, sweep, sinus (6.3), load steps (6.4), PSS emulation last (6.5).",
     "Of one kind, the plan's governor settings first, then each other set of settings "
     "(feedback, gains) together.",
     "Small to large amplitude (step, ramp excursion, crest), a +/- pair of one size "
