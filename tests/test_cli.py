@@ -105,6 +105,9 @@ def test_plan_warns_of_a_planned_stroke_far_from_the_models():
     assert re.search(r"^ *4 .*79\.0/78\.0(?!!)", table, re.M)  # within 3 points: no mark
     summary = plan_summary(EXAMPLE)
     assert summary["warnings"] == warnings
+    places = {t["number"]: (t["planned_day"], t["planned_place"]) for t in summary["tests"]}
+    assert [n for n, _ in sorted(places.items(), key=lambda kv: kv[1]) if places[n][0] == 3] \
+        == [15, 14, 16, 4, 6, 5]
     assert [t["number"] for t in summary["tests"] if t["stroke_warning"]] == [5, 6]
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import random
 import re
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from pypdf import PdfReader
@@ -154,6 +155,9 @@ def test_a_pair_of_one_size_together_negative_first(tmp_path):
         -0.001, 0.001, -0.005, 0.005]
     ramps = [plan.test(n) for n in (10, 11)]  # a ramp's size: rate x duration
     assert [disturbance_size(t.disturbance) for t in ramps] == pytest.approx([0.005, -0.005])
+    assert disturbance_size(plan.test(12).disturbance) == pytest.approx(0.05)
+    assert disturbance_size(plan.test(2).disturbance) == 0.005  # a sweep's crest
+    assert disturbance_size(SimpleNamespace(kind="file", target="load")) is None
 
 
 # ----------------------------------------------------------------- the stroke check
