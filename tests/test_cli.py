@@ -29,7 +29,6 @@ import campaign.cli
 import campaign.plan
 import campaign.report
 import campaign.report.demo
-import campaign.report.render
 import campaign.runner
 import campaign.validation.validate
 from campaign.cli import app, plan_summary
@@ -425,9 +424,6 @@ def test_planning_json_equals_the_library_call(tmp_path, monkeypatch):
         return returned[-1]
 
     monkeypatch.setattr(campaign.report, "render_planning", render_planning)
-    # this checkout's templates (an editable install maps campaign.templates to its own)
-    monkeypatch.setattr(campaign.report.render, "default_templates_dir",
-                        lambda: Path(__file__).resolve().parents[1] / "templates")
     result = invoke("plan", short_plan(tmp_path), "--print", tmp_path / "p.pdf", "--json")
     assert result.exit_code == 0, result.output
     printed = json.loads(result.stdout)
@@ -436,9 +432,7 @@ def test_planning_json_equals_the_library_call(tmp_path, monkeypatch):
     assert printed["warnings"] == returned[0].warnings
 
 
-def test_planning_prints_the_stroke_warnings(tmp_path, monkeypatch):
-    monkeypatch.setattr(campaign.report.render, "default_templates_dir",
-                        lambda: Path(__file__).resolve().parents[1] / "templates")
+def test_planning_prints_the_stroke_warnings(tmp_path):
     data = EXAMPLE.read_text().replace("stroke_pct: 79, gross_head_m: 61", "stroke_pct: 70, "
                                        "gross_head_m: 61")
     plan = tmp_path / "plan.yaml"

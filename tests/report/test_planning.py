@@ -6,13 +6,11 @@ from __future__ import annotations
 
 import random
 import re
-from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
 from pypdf import PdfReader
 
-import campaign.report.render
 from campaign.plan import load_plan
 from campaign.report import render_planning
 from campaign.report.planning import (
@@ -32,15 +30,6 @@ from campaign.report.planning import (
 )
 
 from .conftest import example_data, write_plan
-
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
-
-
-@pytest.fixture(autouse=True)
-def this_checkouts_templates(monkeypatch):
-    """The templates of this checkout, not those of the checkout the package is installed
-    from (an editable install maps ``campaign.templates`` to its own folder)."""
-    monkeypatch.setattr(campaign.report.render, "default_templates_dir", lambda: TEMPLATES)
 
 
 def pages_text(path):
