@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from .core import _Command, app
 from .demo import demo_cmd, demo_json, example_plan
+from .export import export_cmd, render_export
 from .outcome import traceback_file
 from .output import Col, console, err_console, fit_table, percent
 from .plan import (
@@ -48,6 +49,7 @@ app.command("plan", cls=_Command)(plan_cmd)
 app.command("run", cls=_Command)(run_cmd)
 app.command("validate", cls=_Command)(validate_cmd)
 app.command("report", cls=_Command)(report_cmd)
+app.command("export", cls=_Command)(export_cmd)
 app.command("demo", cls=_Command)(demo_cmd)
 
 __all__ = [
@@ -74,6 +76,8 @@ __all__ = [
     "validate_cmd",
     "render_report_lines",
     "report_cmd",
+    "render_export",
+    "export_cmd",
     "example_plan",
     "demo_json",
     "demo_cmd",

@@ -171,6 +171,10 @@ def fit_standard(model: StandardModel, plan: Plan, validated: Plan, traces: dict
     except _Budget:
         message = f"stopped at the budget of {max_evaluations} evaluations"
     progress(f"Fitting {model.name}", max_evaluations, max_evaluations, "done")
-    return Fit(model=model, values=full(best[1]), start=base, cost_start=cost0,
+    x = best[1]
+    span = upper - lower
+    x = np.where(np.abs(x - lower) < 1e-4 * span, lower, x)  # at a bound: the bound itself,
+    x = np.where(np.abs(upper - x) < 1e-4 * span, upper, x)  # not 2.6e-05 for a zero
+    return Fit(model=model, values=full(x), start=base, cost_start=cost0,
                cost=best[0], evaluations=count[0], seconds=time.perf_counter() - t0,
                tests=keep, signals=signals, message=message)

@@ -133,10 +133,43 @@ def start_values(model: StandardModel, plan: Plan, tests) -> np.ndarray:
     return np.array([float(np.clip(values[q.name], q.lower, q.upper)) for q in model.params])
 
 
-def limitations(model: StandardModel, plan: Plan, validated: Plan, tests) -> dict:
+def _slope(f, x: float, h: float = 0.01) -> float:
+    return (float(f(x + h)) - float(f(x - h))) / (2.0 * h)
+
+
+def limitations(model: StandardModel, plan: Plan, validated: Plan, tests,
+                values=None) -> dict:
     """What the validated model has that the standard model lacks, by test (``0``: every
-    test): sentences an engineer reads as why a test fails."""
+    test): sentences an engineer reads as why a test fails. With the fitted ``values``, also
+    where the standard model's gate-to-power slope differs from the validated model's
+    characteristic at a test's stroke by more than 10 %."""
     out: dict[int, list[str]] = {0: []}
+    if values is not None:
+        from ..model.hydraulics import head_loss_coefficient_pu
+        from ..model.steady_state import _steady, initial_conditions
+        from .kernel import gate_to_power_pu
+
+        ch = characteristics_from_plan(validated.unit)
+        for n in tests:
+            try:
+                _, st = initial_conditions(validated, validated.test(n), ch,
+                                           validated.simulation.turbine_model)
+            except Exception:  # noqa: BLE001 - no stroke, no slope to compare
+                continue
+            g = float(st.stroke_pu)
+            u = validated.unit
+            phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
+            theirs = _slope(lambda x, hg=st.gross_head_pu, phi=phi: _steady(
+                ch, x, hg, phi, head_exponent=u.power_head_exponent)[3], g)
+            if model is HYGOV:
+                mine = float(values[model.index("At")])
+            else:
+                mine = _slope(lambda x: gate_to_power_pu(x, np.asarray(values, float)), g)
+            if theirs > 0 and abs(mine / theirs - 1.0) > 0.10:
+                out.setdefault(n, []).append(
+                    f"the characteristic reduced to {'At, qNL' if model is HYGOV else 'three segments'}: "
+                    f"{model.name}'s power rises {mine:.2f} pu per pu gate at test #{n}'s "
+                    f"stroke {g:.2f}, the validated model's {theirs:.2f} (at its head, with the head loss)")
     ext, gov = validated.extensions, validated.governor
     common = out[0]
     if ext.servo_dead_time_s > 0:

@@ -158,7 +158,7 @@ WPIDHY = StandardModel(
         Param("PMAX", "Maximum mechanical power", "pu", TURBINE, 0.0, 2.0, "pmax"),
         Param("PMIN", "Minimum mechanical power", "pu", TURBINE, -1.0, 1.0, "pmin"),
         Param("D", "Turbine damping", "pu/pu", TURBINE, 0.0, 5.0, "d"),
-        Param("G0", "Gate at no load", "pu", "gate", 0.0, 0.5, "gv0"),
+        Param("G0", "Gate at no load (0: the CIM has no G0)", "pu", "gate", 0.0, 0.5, ""),
         Param("G1", "Gate, point 1", "pu", "gate", 0.05, 0.95, "gv1"),
         Param("P1", "Power at G1", "pu", TURBINE, 0.0, 1.5, "pgv1"),
         Param("G2", "Gate, point 2", "pu", "gate", 0.1, 0.99, "gv2"),
