@@ -31,7 +31,7 @@ from ..trace import write_columns_csv
 from ..validation.replay import replay
 from ..validation.tolerance import judge_signal, periodic
 from . import bases, formats
-from .fit import compared_signals, fit_standard, validated_plan
+from .fit import fit_standard, validated_plan
 from .mapping import MAPPING, limitations
 from .models import MODELS, PER_TURBINE, TURBINE, StandardModel
 from .simulate import ExportError, simulate_standard

@@ -159,7 +159,7 @@ def limitations(model: StandardModel, plan: Plan, validated: Plan, tests,
             g = float(st.stroke_pu)
             u = validated.unit
             phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
-            theirs = _slope(lambda x, hg=st.gross_head_pu, phi=phi: _steady(
+            theirs = _slope(lambda x, hg=st.gross_head_pu, phi=phi, u=u: _steady(
                 ch, x, hg, phi, head_exponent=u.power_head_exponent)[3], g)
             if model is HYGOV:
                 mine = float(values[model.index("At")])
