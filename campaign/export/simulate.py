@@ -137,3 +137,40 @@ def simulate_standard(model: StandardModel, values, plan: Plan, test: Test, trac
                           "(unstable parameters)")
     return Trace(time_s=np.arange(case.n_out) / case.rate_hz, signals=signals,
                  start_s=test.start_s, test_number=test.number)
+
+
+def governor_response(model: StandardModel, values, time_s, speed_dev_pu, power_pu: float,
+                      step_s: float = 0.001) -> dict:
+    """A standard model alone, driven by a speed deviation: its desired gate (HYGOV),
+    gate and mechanical power [pu, campaign bases] on ``time_s``.
+
+    The turbine's own speed term (Dturb, D) is not driven (the open loop's turbine sees no
+    speed, as in the simulator). WPIDHY's droop sees the mechanical power (a machine whose
+    electric power follows the turbine's). A pure function of its arguments: what a program that integrates the model alone
+    (ANDES, a block diagram's transfer function) is compared with.
+    """
+    t = np.asarray(time_s, dtype=float)
+    w = np.asarray(speed_dev_pu, dtype=float)
+    rate = 1.0 / float(np.median(np.diff(t)))
+    n_sub = max(1, int(round(1.0 / (rate * step_s))))
+    dt = 1.0 / (rate * n_sub)
+    dpar, samples = uniform_samples_of(t - t[0], w)
+    b = dict.fromkeys(BENCH, 0.0)
+    b.update(DT=dt, MODE=0.0, DKIND=7.0, H2=1e9, PE_MECH=1.0, W0=2 * math.pi * 60.0,
+             A_PE=1.0, T_PM=1.0, A_PM=1.0, FMIN=-1.0, FMAX=1.0, P0=power_pu)
+    values = np.ascontiguousarray(values, dtype=float)
+    init = initial_states(model, values, power_pu)
+    out = np.empty((len(OUT), t.size))
+    run_standard(model.code, values, init, np.array([b[k] for k in BENCH]),
+                 np.zeros(18), dpar, samples, (t.size - 1) * n_sub, n_sub, out,
+                 np.zeros(3))
+    sig = {name: out[i] for i, name in enumerate(OUT)}
+    return {"time_s": t, "desired_gate_pu": sig["pid_out"], "gate_pu": sig["gate"],
+            "pmec_pu": sig["pmec"]}
+
+
+def uniform_samples_of(tau_s, values):
+    """:func:`campaign.simulator.disturbances.uniform_samples` (kind 7's parameters)."""
+    from ..simulator.disturbances import uniform_samples
+
+    return uniform_samples(tau_s, values)
