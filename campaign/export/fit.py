@@ -74,7 +74,8 @@ def compared_signals(model: StandardModel, plan: Plan, test_number: int, trace) 
 
 def fit_standard(model: StandardModel, plan: Plan, validated: Plan, traces: dict, tests=None,
                  progress: Progress | None = None, step_s: float = FIT_STEP_S,
-                 targets: dict | None = None, max_evaluations: int = MAX_EVALUATIONS) -> Fit:
+                 targets: dict | None = None, max_evaluations: int = MAX_EVALUATIONS,
+                 start=None) -> Fit:
     """Fit ``model`` so that it reproduces ``validated`` on the bench tests (see module).
 
     Parameters
@@ -90,6 +91,9 @@ def fit_standard(model: StandardModel, plan: Plan, validated: Plan, traces: dict
         Told ``"Fitting <model>"`` with the evaluations done out of the budget.
     targets : dict, optional
         The validated model's replays by test, if already computed.
+    start : array, optional
+        Every parameter's start (the model's order, campaign bases) instead of the one-to-one
+        values; the parameters not fitted keep it.
     """
     progress = progress or no_progress
     t0 = time.perf_counter()
@@ -120,7 +124,8 @@ def fit_standard(model: StandardModel, plan: Plan, validated: Plan, traces: dict
             rows.append((n, sig, idx, pre, (y[idx] - y0) / scale, scale, y0))
     names = list(model.fitted)
     which = np.array([model.index(q) for q in names])
-    base = start_values(model, plan, keep)
+    base = (start_values(model, plan, keep) if start is None
+            else np.asarray(start, dtype=float).copy())
     lower = np.array([model.params[i].lower for i in which])
     upper = np.array([model.params[i].upper for i in which])
     x0 = np.clip(base[which], lower + 1e-9 * (upper - lower), upper - 1e-9 * (upper - lower))
