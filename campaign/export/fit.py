@@ -113,14 +113,14 @@ def fit_standard(model: StandardModel, plan: Plan, validated: Plan, traces: dict
         t = np.asarray(targets[n].time_s)
         rate = 1.0 / float(np.median(np.diff(t)))
         step = max(1, int(round(rate / DECIMATE_HZ)))
-        start = validated.test(n).start_s
-        idx = np.nonzero(t >= start)[0][::step]
-        pre = np.nonzero((t < start) & (t >= start - 5.0))[0]
+        start_s = validated.test(n).start_s
+        idx = np.nonzero(t >= start_s)[0][::step]
+        pre = np.nonzero((t < start_s) & (t >= start_s - 5.0))[0]
         pre = pre if pre.size else np.array([0])
         for sig in signals[n]:
             y = np.asarray(targets[n].signals[sig])
             y0 = float(np.mean(y[pre]))
-            scale = max(float(np.ptp(y[t >= start])), 1e-6)
+            scale = max(float(np.ptp(y[t >= start_s])), 1e-6)
             rows.append((n, sig, idx, pre, (y[idx] - y0) / scale, scale, y0))
     names = list(model.fitted)
     which = np.array([model.index(q) for q in names])
@@ -154,7 +154,7 @@ def fit_standard(model: StandardModel, plan: Plan, validated: Plan, traces: dict
                 if m != n:
                     continue
                 if sim is None or not np.all(np.isfinite(sim[sig][idx])):
-                    out.append(np.full(idx.size, 10.0))
+                    out.append(np.full(idx.size + (sig == "gate"), 10.0))  # same length
                     continue
                 y = sim[sig]
                 out.append((y[idx] - float(np.mean(y[pre]))) / scale - target)

@@ -29,7 +29,8 @@ def ideal_hygov(data) -> None:
     without friction at head 1, a PI with temporary droop (droop on the PI's own output, the
     HYGOV's desired gate), a servomotor that is one lag (1/kv), rates never reached.
 
-    HYGOV's R = 0.05, r = 1/kp = 0.4, Tr = kp/ki = 5 s, Tg = 1/kv = 0.2 s, Tw = 1.5 s."""
+    HYGOV's R = 0.05, r = 1/kp = 0.4, Tr = kp/ki = 5 s, Tf = 0 (no frequency transducer;
+    HYGOV's shortest is 5 ms), Tg = 1/kv = 0.2 s, Tw = 1.495 s (Equation 1)."""
     data["unit"]["head_loss_at_rated_flow_m"] = 0.0
     data["unit"]["gross_head_m"] = data["unit"]["rated_net_head_m"]
     data["governor"].update(kp=2.5, ki_per_s=0.5, kd_s=0.0, feedback="pid_output",
