@@ -33,6 +33,7 @@ import numpy as np
 from ..model.turbine import characteristics_from_plan
 from ..plan.schema import Plan
 from .models import HYGOV, WPIDHY, StandardModel
+from .simulate import ExportError
 
 MAPPING = (
     ("Tw (Equation 1)", "TW", "TW", "one to one, then fitted"),
@@ -130,6 +131,12 @@ def start_values(model: StandardModel, plan: Plan, tests) -> np.ndarray:
         }
     else:  # pragma: no cover - MODELS lists the two
         raise KeyError(model.name)
+    for q in model.params:  # a value the fit does not move must be one the model can take
+        if q.name not in model.fitted and not q.lower <= values[q.name] <= q.upper:
+            raise ExportError(
+                f"{model.name}: {q.name} = {values[q.name]:.4g} {q.unit} from the plan is "
+                f"outside {model.name}'s range {q.lower:g} to {q.upper:g} ({q.description}): "
+                "limits that cannot be met")
     return np.array([float(np.clip(values[q.name], q.lower, q.upper)) for q in model.params])
 
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from export.cases import ideal_hygov, plan_from
 
 from campaign.export.fit import fit_standard, validated_plan
 from campaign.export.mapping import start_values
 from campaign.export.models import HYGOV
 from campaign.simulator import simulate
+from export.cases import ideal_hygov, plan_from
 
 # the ideal HYGOV the plan of cases.ideal_hygov is
 TRUE = {"R": 0.05, "r": 0.4, "Tr": 5.0, "Tg": 0.2}  # and TW = Tw by Equation 1 (1.495 s)

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from export.cases import ideal_hygov, plan_from, plan_pid_as_wpidhy
 from scipy import signal
 
 from campaign.export.models import HYGOV, WPIDHY
 from campaign.export.simulate import governor_response, simulate_standard
 from campaign.simulator import simulate
+from export.cases import ideal_hygov, plan_from, plan_pid_as_wpidhy
 
 
 def wpidhy(**change):
