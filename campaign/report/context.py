@@ -10,6 +10,7 @@ renderer, after the HTML, from the one figure list the chapters add to.
 from __future__ import annotations
 
 from .chapters.conclusion import closing_chapters
+from .chapters.exported import exported_chapter
 from .chapters.figure_list import FigureJob, FigureList
 from .chapters.governor import governor_chapter, governor_figures
 from .chapters.introduction import dates, run_facts
@@ -28,7 +29,8 @@ def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
 
     The context's keys (the variables of the templates): ``campaign``, ``plan``, ``unit``,
     ``run``, ``dates``, ``prep``, ``turbine``, ``settings``, ``model_figures``, ``tests``,
-    ``discussion``, ``validation`` (None without a validation) and ``figures`` (every
+    ``discussion``, ``validation`` (None without a validation), ``exported`` (None without
+    an export) and ``figures`` (every
     figure, in the order of the table of illustrations).
     """
     plan = run.plan
@@ -38,6 +40,7 @@ def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
     model_figures = {**turbine_figures(figures, run), **governor_figures(figures, plan)}
     tests = tests_chapter(run, discussion, figures, curves)
     validation = validation_chapter(run, figures, curves)
+    exported = exported_chapter(run, figures)
     context = {
         "campaign": plan.campaign,
         "plan": plan,
@@ -51,6 +54,7 @@ def build_context(run, discussion: Discussion) -> tuple[dict, list[FigureJob]]:
         "tests": tests,
         "discussion": closing_chapters(discussion),
         "validation": validation,
+        "exported": exported,
         "figures": figures.jobs,
     }
     return context, figures.jobs

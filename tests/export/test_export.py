@@ -6,33 +6,12 @@ protocol kept; and every class of bad input one line and exit code 2."""
 from __future__ import annotations
 
 import json
-import shutil
 
 import pytest
 import yaml
-from plan.cases import short_plan
 from test_cli import assert_protocol, assert_user_error, invoke, record_progress
 
 from campaign.export import formats
-
-
-@pytest.fixture(scope="module")
-def validated_run(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("export-bench")
-    plan_path = short_plan(folder, numbers=(1, 4))
-    result = invoke("run", plan_path, "--source", "bench", "--out", folder / "bench")
-    assert result.exit_code == 0, result.output
-    result = invoke("validate", folder / "bench", "--json")
-    assert result.exit_code == 0, result.output
-    return folder / "bench"
-
-
-@pytest.fixture
-def run_copy(validated_run, tmp_path):
-    """A copy of the validated run without its exports."""
-    dest = tmp_path / "run"
-    shutil.copytree(validated_run, dest, ignore=shutil.ignore_patterns("export*"))
-    return dest
 
 
 def test_export_hygov_writes_every_format(run_copy, monkeypatch):
@@ -121,3 +100,27 @@ def test_help_names_the_choices():
     assert result.exit_code == 0
     for word in ("RUN_DIR", "--model", "--format", "--out", "hygov", "wpidhy", "cim"):
         assert word in result.out, word
+
+
+def test_the_report_chapter(run_copy):
+    """The "Exported model" chapter: absent without an export; with one, the parameter table
+    as the programs read it, every test's errors and an overlay per compared signal."""
+    from campaign.report.chapters.exported import exported_chapter
+    from campaign.report.chapters.figure_list import FigureList
+    from campaign.run_folder import open_run
+
+    run = open_run(run_copy)
+    assert exported_chapter(run, FigureList()) is None
+    assert invoke("export", run_copy, "--model", "hygov").exit_code == 0
+    figures = FigureList()
+    chapter = exported_chapter(run, figures)
+    assert chapter["model"] == "HYGOV" and chapter["folder"] == "export"
+    at = next(row for row in chapter["params"] if row[0].startswith("Turbine gain"))
+    assert at[2:4] == ["At", at[3]] and float(at[3]) > 0  # the PSS/E CON and its value
+    assert {row[0] for row in chapter["errors"]} == {"#1", "#4"}
+    # test #1 open loop: gate and power; test #4 closed loop: frequency too
+    assert [j.id for j in figures.jobs] == ["fig-exp-t1-gate", "fig-exp-t1-tu_pelec",
+                                           "fig-exp-t4-freq_dev", "fig-exp-t4-gate",
+                                           "fig-exp-t4-tu_pelec"]
+    for f in chapter["failures"]:
+        assert f["why"][:1].isupper()
