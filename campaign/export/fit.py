@@ -30,10 +30,12 @@ from .models import StandardModel
 from .simulate import FIT_STEP_S, ExportError, bench_case, run_case
 
 DECIMATE_HZ = 10.0
-MAX_EVALUATIONS = 240
+MAX_EVALUATIONS = 180
 """The fit's budget of model evaluations (every test once each, the Jacobian's included):
-about 20 s on the example's Tests #1-#6 on this project's 2-core machine. The fit stops at
-the budget with the best values seen."""
+0.05-0.1 s each on the example's Tests #1-#6 (1490 s of tests at 5 ms) on this project's
+2-core machine, 9-18 s in all. HYGOV (8 parameters) converges in about 85; WPIDHY (11) is
+stopped at the budget with the best values seen (its cost 4.89 at 160 evaluations, 4.84 at
+240)."""
 
 
 class _Budget(Exception):
