@@ -11,8 +11,8 @@ plan (validated model)       HYGOV                       WPIDHY                 
 Tw (Equation 1)              TW                          TW                              one to one, then fitted
 permanent droop              R (on the desired gate)     REG (on the electric power)     one to one, then fitted
 power transducer lag         -                           TREG                            one to one, then fitted
-PID kp, ki                   r = 1/kp, Tr = kp/ki        KD ~ kp, KP ~ ki (a gate speed)  fitted
-PID kd, derivative filter    lost (PI only)              KI, TA (fitted, no counterpart)  fitted / lost
+PID kp, ki                   r = 1/kp, Tr = kp/ki        KD ~ kp, KP ~ ki (gate speed)   fitted
+PID kd, derivative filter    lost (PI only)              KI, TA (no counterpart)         fitted / lost
 frequency transducer         Tf                          -                               fitted
 valve gain, valve lag        Tg ~ 1/kv                   TB, TA                          fitted
 opening, closing rates       VELM = the smaller          VELMX, VELMN                    one to one (HYGOV: one rate)
