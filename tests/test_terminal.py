@@ -13,6 +13,7 @@ import io
 import json
 import re
 import time
+from pathlib import Path
 
 import pytest
 from plan.cases import leftovers, short_plan
@@ -134,11 +135,19 @@ def test_demo_at_80_columns_writes_both_runs(demo, workdir):
     validation = json.loads((out / "bench" / "validation.json").read_text())
     assert validation["run"] == str(out / "bench") or validation["run"].endswith("demo/bench")
     known |= identifiers(json.dumps(validation))
+    # and exports the validated model as HYGOV
+    export = json.loads((out / "bench" / "export" / "export.json").read_text())
+    assert export["folder"].endswith("demo/bench/export")
+    assert {Path(f).name for f in export["files"]} == {"hygov.dyr", "hygov.dyd", "hygov.xml"}
+    known |= identifiers(json.dumps(export))
     assert_drawn_at_80(drawn, known | identifiers(workdir))
     assert_clock_ran(drawn, ["sim run: Simulating", "bench validation: Diagnosis",
-                             "bench report: Layout"])
+                             "bench export: ", "bench report: Layout"])
     text = "\n".join(drawn.lines)
     assert f"Verdict: {validation['verdict']}" in text
+    exported = " ".join(text[text.index("Exported: "):].split())
+    assert exported.startswith("Exported: HYGOV (PSS/E HYGOV, PSLF hygov, CIM GovHydro1),"), \
+        exported
     assert "Run folder: demo/sim" in text and "Run folder: demo/bench" in text
     assert "Bench report: demo/bench/report.pdf" in text
     assert sorted(p.name for p in workdir.iterdir() if p.name.startswith((".demo", "demo"))) \

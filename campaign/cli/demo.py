@@ -22,11 +22,24 @@ def example_plan() -> Path:
     return bundled()
 
 
+def export_line(export: dict) -> tuple:
+    """The export in one line: the model, its verdict on the tests, where it was written."""
+    failed = [f"#{f['test']}" for f in export.get("failures", [])]
+    verdict = ("within the plan's tolerances on every test" if export.get("within") else
+               f"beyond the plan's tolerances in test(s) {', '.join(failed)} (the report's "
+               "'Exported model' chapter says why)")
+    words = {"psse": "PSS/E", "pslf": "PSLF", "cim": "CIM"}
+    names = ", ".join(f"{words.get(k, k)} {v}" for k, v in export.get("names", {}).items())
+    return ("Exported: ", (export["model"], "bold"), f" ({names}), {verdict}; written to ",
+            str(export.get("folder")))
+
+
 def demo_json(demo) -> dict:
     """What ``campaign demo --json`` prints: the folder, each run's and report's summary."""
     return {"folder": str(demo.folder), "plan": str(demo.plan),
             "runs": {source: run_json(s) for source, s in demo.runs.items()},
             "validation": demo.validation,
+            "export": demo.export,
             "reports": {source: _report_json(r) for source, r in demo.reports.items()},
             "notes": list(demo.notes)}
 
@@ -57,6 +70,9 @@ def demo_cmd(
         if demo.validation is not None:
             console.rule(Text("Validation of the bench run"))
             render_validation(demo.validation, console)
+        if demo.export is not None:
+            console.rule(Text("Export of the validated model"))
+            _print(console, *export_line(demo.export))
         for source, rep in demo.reports.items():
             _print(console, f"{'Simulation' if source == 'sim' else 'Bench'} report: ",
                    (str(rep.pdf), "bold"), f" ({_plural(rep.pages, 'page')})")

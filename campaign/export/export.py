@@ -91,10 +91,13 @@ def _judgement(j) -> dict:
             "initial_pu": j.initial_pu, "within": j.within, "failed": list(j.failed)}
 
 
-def _comments(model: StandardModel, unit, program: str, run_dir: Path) -> list[str]:
+def _comments(model: StandardModel, plan, program: str, run_dir: Path) -> list[str]:
+    unit = plan.unit
     pt, mva = unit.rated_turbine_power_mw, unit.rated_mva
-    common = (f"{model.name} fitted by campaign export to the validated model of {run_dir} "
-              f"({now_iso()}).")
+    # the run by its unit and folder name (a full path is the exporting machine's own)
+    common = (f"{model.name} fitted by campaign export to the validated model of "
+              f"{plan.campaign.plant}, {plan.campaign.unit} (run {run_dir.resolve().name}, "
+              f"{now_iso()}).")
     if program == "psse":
         powers = ", ".join(p.name for p in model.params if p.base == TURBINE)
         inverse = ", ".join(p.name for p in model.params if p.base == PER_TURBINE)
@@ -228,7 +231,7 @@ def export_run(run_dir: str | Path, model: str = "hygov", fmt: str = "all",
     texts = {}
     for prog in programs:
         values = bases.to_program(std, fit.values, unit, prog)
-        comments = _comments(std, unit, prog, run_dir)
+        comments = _comments(std, plan, prog, run_dir)
         if prog == "psse":
             texts[prog] = formats.write_dyr(std, values, comments)
         elif prog == "pslf":
@@ -236,7 +239,9 @@ def export_run(run_dir: str | Path, model: str = "hygov", fmt: str = "all",
         else:
             texts[prog] = formats.write_cim(std, values, comments, unit.rated_turbine_power_mw,
                                             f"{plan.campaign.unit} {std.name}",
-                                            f"{run_dir.resolve()}:{std.name}")
+                                            # the identifiers follow the unit, not the folder
+                                            f"{plan.campaign.plant}/{plan.campaign.unit}:"
+                                            f"{std.name}")
     progress("Writing", 0, None)
     if out is not None:
         tmp = partial_name(out)

@@ -1,5 +1,6 @@
 """The embedded demo: the example plan run on the simulator and on its bundled bench
-recordings, and both reports rendered (what a new user starts with)."""
+recordings, the bench run validated and its model exported as HYGOV, and both reports
+rendered (what a new user starts with)."""
 
 from __future__ import annotations
 
@@ -14,8 +15,8 @@ from ..progress import Progress, prefixed
 
 @dataclass
 class DemoOutput:
-    """The demo's folder, its runs by source (``sim``, ``bench``), their reports, and the bench
-run's validation (``validation.json``'s content)."""
+    """The demo's folder, its runs by source (``sim``, ``bench``), their reports, the bench
+run's validation (``validation.json``'s content) and its export (``export.json``'s)."""
 
     folder: Path
     plan: Path
@@ -23,6 +24,7 @@ run's validation (``validation.json``'s content)."""
     reports: dict = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
     validation: dict | None = None
+    export: dict | None = None
 
 
 def example_plan() -> Path:
@@ -82,12 +84,18 @@ def run_demo(out_dir=None, progress: Progress | None = None,
 
         out.validation = validate_run(tmp / "bench",
                                       progress=prefixed(progress, "bench validation: "))
+        # and the validated model handed over as PSS/E, PSLF and CIM HYGOV records
+        from ..export.export import export_run
+
+        out.export = export_run(tmp / "bench", model="hygov",
+                                progress=prefixed(progress, "bench export: "))
         for source, summary in out.runs.items():
             out.reports[source] = render_report(summary.folder, templates_dir=templates_dir,
                                                 progress=prefixed(progress, f"{source} report: "))
         folder.parent.mkdir(parents=True, exist_ok=True)
         tmp.rename(folder)
-        _moved_validation(folder / "bench", out.validation)
+        _moved(tmp / "bench", folder / "bench", out.validation, "validation.json")
+        _moved(tmp / "bench", folder / "bench", out.export, "export/export.json")
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
@@ -98,14 +106,25 @@ def run_demo(out_dir=None, progress: Progress | None = None,
     return out
 
 
-def _moved_validation(run_dir: Path, validation: dict) -> None:
-    """The validation's record of its run folder after the demo's folder got its final name."""
+def _moved(old: Path, new: Path, result: dict, name: str) -> None:
+    """A result's record of where it was written (``result`` and the file ``name`` in
+    ``new``), after the demo's folder got its final name."""
     import json
 
     from ..results_io import dumps
 
-    path = run_dir / "validation.json"
-    validation["run"] = str(run_dir)
+    def moved(x):
+        if isinstance(x, str):
+            return x.replace(str(old), str(new), 1) if x.startswith(str(old)) else x
+        if isinstance(x, list):
+            return [moved(v) for v in x]
+        return x
+
+    path = new / name
     data = json.loads(path.read_text())
-    data["run"] = str(run_dir)
+    for key in ("run", "files", "folder", "extended_plan"):
+        if key in data:
+            data[key] = moved(data[key])
+        if key in result:
+            result[key] = moved(result[key])
     path.write_text(dumps(data))
