@@ -70,9 +70,22 @@ def rigid_column_dq_dt(head_in_pu, head_pu, flow_pu, water_starting_time_s, phi_
     return (head_in_pu - head_pu - phi_pu * flow_pu * abs(flow_pu)) / water_starting_time_s
 
 
-def elastic_first_resonance_hz(wave_travel_time_s):
-    """First (quarter-wave) resonance of a penstock closed at the turbine [Hz]: 1/(4 Te)."""
-    return 1.0 / (4.0 * wave_travel_time_s)
+def elastic_first_resonance_hz(wave_travel_time_s, rigid_to_penstock_tw_ratio=0.0):
+    """First resonance of a penstock closed at the turbine [Hz].
+
+    Fed by a reservoir, the quarter wave: 1/(4 Te). Fed through a rigid conduit (an intake)
+    of water starting time ``r`` times the penstock's own, the intake's inertia lowers it:
+    ``f = x / (2 pi Te)`` with ``x`` in (0, pi/2] the root of ``cot x = r x`` (the head at the
+    penstock's inlet is the intake's inertial drop; the penstock's surge impedance is
+    Tp / Te).
+    """
+    if rigid_to_penstock_tw_ratio <= 0.0:
+        return 1.0 / (4.0 * wave_travel_time_s)
+    from scipy.optimize import brentq
+
+    r = rigid_to_penstock_tw_ratio
+    x = brentq(lambda x: math.cos(x) - r * x * math.sin(x), 1e-12, math.pi / 2)
+    return x / (2.0 * math.pi * wave_travel_time_s)
 
 
 def surge_tank_period_s(tunnel_length_m, tunnel_area_m2, tank_area_m2, g_m_s2=G_M_S2):

@@ -154,11 +154,12 @@ def start_grid(h, plan) -> list[dict]:
     """The global search's starting points of hypothesis ``h``: its own start, then a grid
     over each parameter's physical range (geometric when the range spans a decade or more
     above zero, or the two decades below its top when it starts at zero),
-    :data:`GRID_POINTS` per parameter, end points excluded."""
+    :data:`GRID_POINTS` per parameter (or the parameter's own ``grid_points``), end points
+    excluded."""
     k = len(h.parameters)
-    n = GRID_POINTS.get(k, 2)
     axes = []
     for p in h.parameters:
+        n = p.grid_points or GRID_POINTS.get(k, 2)
         u = (np.arange(n) + 0.5) / n
         if p.lower > 0 and p.upper / p.lower >= 10:
             axes.append(p.lower * (p.upper / p.lower) ** u)

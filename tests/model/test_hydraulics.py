@@ -75,3 +75,11 @@ def test_tank_filling_time():
 def test_elastic_first_resonance():
     assert_allclose(elastic_first_resonance_hz(0.25), 1.0, rtol=1e-15)
     assert_allclose(elastic_first_resonance_hz(0.1), 2.5, rtol=1e-15)
+    # behind a rigid intake: cot x = r x; for r -> 0 the quarter wave, for a long intake the
+    # Helmholtz-like limit x = 1/sqrt(r) (the intake's inertia on the pipe's compliance)
+    assert_allclose(elastic_first_resonance_hz(0.25, 1e-9), 1.0, rtol=1e-6)
+    x = 2 * math.pi * 0.25 * elastic_first_resonance_hz(0.25, 0.107)
+    assert_allclose(math.cos(x), 0.107 * x * math.sin(x), atol=1e-12)
+    assert_allclose(x, 1.4203, atol=1e-3)  # 0.904 of the quarter wave
+    assert_allclose(2 * math.pi * 0.25 * elastic_first_resonance_hz(0.25, 400.0),
+                    1 / math.sqrt(400.0), rtol=1e-3)

@@ -76,18 +76,8 @@ def test_short_elastic_column_approaches_the_rigid_one(example_plan, baseline):
     assert_allclose(p[-1], p0[-1], atol=1e-4)
 
 
-def test_elastic_first_resonance_is_quarter_wave(example_plan):
-    """First resonance of an elastic penstock, Te = 0.25 s: 1/(4 Te) = 1 Hz.
-
-    With the reservoir at one end (head held) and the turbine nearly closed at the other, the
-    penstock's modes are at tanh(s Te) = -Zt/Zw, with the turbine's impedance Zt = 2 h0/q0 and
-    the line's Zw = Tw/Te. When Zt > Zw the roots are s Te = -acoth(Zt/Zw) + j pi/2 (+ k pi): an
-    oscillation at exactly 1/(4 Te), damped by the turbine. We take Tw = 0.5 s (Zw = 2) and a
-    low stroke, 30 % (q0 = 0.24, Zt = 8.5), so the oscillation decays slowly (~0.5 per cycle).
-    A 0.002 pu gate-control ramp over 1/3 s (its spectrum is zero at 3 Hz, the second mode)
-    starts it; we time the zero crossings of the head about its final value over 4 periods
-    (full periods: crossing 2k to 0, so that an offset error cancels).
-    """
+def _first_resonance_hz(example_plan, rigid_share):
+    """The measured first resonance of the head after a small gate ramp (see below)."""
     te = 0.25
     unit = example_plan.unit.model_copy(
         update={"water_starting_time_s": 0.5, "head_loss_at_rated_flow_m": 0.01}
@@ -95,7 +85,8 @@ def test_elastic_first_resonance_is_quarter_wave(example_plan):
     sim = example_plan.simulation.model_copy(update={"sample_rate_hz": 1000.0})
     plan = _with(
         example_plan.model_copy(update={"unit": unit, "simulation": sim}),
-        elastic_water_column=ElasticWaterColumn(wave_travel_time_s=te, segments=10),
+        elastic_water_column=ElasticWaterColumn(wave_travel_time_s=te, segments=10,
+                                                rigid_share=rigid_share),
     )
     ramp_s = 1.0 / 3.0
     test = example_plan.test(12).model_copy(update={
@@ -111,9 +102,37 @@ def test_elastic_first_resonance_is_quarter_wave(example_plan):
     tc = _zero_crossings(r.time_s[after], h[after] - h[-1])
     assert len(tc) >= 9
     period = (tc[8] - tc[0]) / 4.0
-    f = 1.0 / period
-    assert_allclose(f, elastic_first_resonance_hz(te), rtol=0.05)
+    return 1.0 / period
+
+
+def test_elastic_first_resonance_is_quarter_wave(example_plan):
+    """First resonance of an elastic penstock, Te = 0.25 s: 1/(4 Te) = 1 Hz.
+
+    With the reservoir at one end (head held) and the turbine nearly closed at the other, the
+    penstock's modes are at tanh(s Te) = -Zt/Zw, with the turbine's impedance Zt = 2 h0/q0 and
+    the line's Zw = Tw/Te. When Zt > Zw the roots are s Te = -acoth(Zt/Zw) + j pi/2 (+ k pi): an
+    oscillation at exactly 1/(4 Te), damped by the turbine. We take Tw = 0.5 s (Zw = 2) and a
+    low stroke, 30 % (q0 = 0.24, Zt = 8.5), so the oscillation decays slowly (~0.5 per cycle).
+    A 0.002 pu gate-control ramp over 1/3 s (its spectrum is zero at 3 Hz, the second mode)
+    starts it; we time the zero crossings of the head about its final value over 4 periods
+    (full periods: crossing 2k to 0, so that an offset error cancels).
+    """
+    f = _first_resonance_hz(example_plan, rigid_share=0.0)
+    assert_allclose(f, elastic_first_resonance_hz(0.25), rtol=0.05)
     assert_allclose(f, 1.0, rtol=0.01)  # measured 1.0012 Hz (+0.12 %, 10 lumped segments)
+
+
+def test_a_rigid_intake_lowers_the_first_resonance(example_plan):
+    """The example's conduits: an intake (L/A 0.5) before the penstock (L/A 4.675), so 9.7 %
+    of Tw stays rigid by default, r = 0.107 of the penstock's; cot x = r x gives x = 1.420,
+    0.904 of the quarter wave (:func:`~campaign.model.hydraulics.elastic_first_resonance_hz`).
+    """
+    share = 0.5 / (0.5 + 180 / 38.5)
+    f = _first_resonance_hz(example_plan, rigid_share=None)  # from the plan's conduits
+    expected = elastic_first_resonance_hz(0.25, share / (1 - share))
+    assert_allclose(expected, 0.904, atol=1e-3)
+    assert_allclose(f, expected, rtol=0.01)  # measured 0.905 Hz
+    assert _first_resonance_hz(example_plan, rigid_share=share) == f
 
 
 def test_surge_tank_period(example_plan):

@@ -45,17 +45,13 @@ CASES = (
     pytest.param("wave travel time 0.1 s", {"penstock_wave_speed_m_s": 1800.0}, (28,),
                  "elastic_water_column", lambda v: v["wave_travel_time_s"], 0.1, 0.15,
                  marks=pytest.mark.xfail(strict=True, reason=(
-                     "fitted at the range's lower bound (0.05 s) even on a 0.5-5 Hz sweep: the "
-                     "2.5 Hz resonance of the plant's 4 lumped sections lowers the NRMSE by "
-                     "0.14 % of the range only, and the model's column at the 5 ms step has 4 "
-                     "segments too; not found yet"))),
-    pytest.param("wave travel time 1 s", {"penstock_wave_speed_m_s": 180.0}, (2,),
-                 "elastic_water_column", lambda v: v["wave_travel_time_s"], 1.0, 0.15,
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "fitted 0.70 s for the plant's 1.0 s: the model's elastic column (the "
-                     "unit's whole Tw in the penstock, 10 segments) and the plant's (a rigid "
-                     "intake, 4-12 lumped sections of the penstock) resonate differently at a "
-                     "long travel time; not explained yet"))),
+                     "not identified by the 0.5-5 Hz sweep: the model at the plant's own 0.1 s "
+                     "misses the record by 5 % more than the rigid column does (cost 7.4e-4 "
+                     "against 7.0e-4), the best fit goes to the range's lower bound (0.05 s) "
+                     "and lowers the NRMSE by 0.14 % of the range only: the servomotor barely "
+                     "moves the gate at the 2.5 Hz resonance; not found yet"))),
+    ("wave travel time 1 s", {"penstock_wave_speed_m_s": 180.0}, (2,),
+     "elastic_water_column", lambda v: v["wave_travel_time_s"], 1.0, 0.15),
     ("backlash 0.2 %", {"backlash_mm": 0.002 * STROKE_MM}, (3,), "backlash",
      lambda v: v["backlash_pu"], 0.002, 0.35),
     ("backlash 3 %", {"backlash_mm": 0.03 * STROKE_MM}, (3,), "backlash",

@@ -1,9 +1,15 @@
 """Elastic penstock: the pressure wave travels between the inlet and the turbine.
 
 The penstock is lumped into ``segments`` equal segments, each with the water's inertia
-(Tw / n) and the pipe's and water's compliance (Te^2 / (Tw n)); the flow of each segment is
-advanced with explicit Euler, the heads between segments with the new flows, and the turbine
-node (half a segment's storage) with a linearly implicit step.
+(Tp / n) and the pipe's and water's compliance (Te^2 / (Tp n)), Tp the penstock's own water
+starting time; the conduits upstream of it (an intake, a short tunnel) stay rigid and add
+their inertia to the first segment. The flow of each segment is advanced with explicit Euler,
+the heads between segments with the new flows, and the turbine node (half a segment's
+storage) with a linearly implicit step.
+
+Which conduits are the penstock: the last of ``unit.conduits`` (the one that ends at the
+turbine), the others upstream rigid, in the shares of their L/A (Equation 1); the whole Tw
+when the unit gives its Tw without conduits, or only one. ``rigid_share`` says otherwise.
 """
 
 from __future__ import annotations
@@ -14,7 +20,7 @@ from pydantic import Field
 from ..jit import compiled
 from .base import IGNORED, Extension, Section
 
-ON, NSEG, L_SEG, C_SEG, PHI_SEG = range(5)  # slots
+ON, NSEG, L_SEG, C_SEG, PHI_SEG, L_FIRST = range(6)  # slots
 
 
 class ElasticWaterColumn(Section):
@@ -24,14 +30,32 @@ class ElasticWaterColumn(Section):
         ge=0.001, le=10, description="Wave travel time Te = L / a along the penstock [s]."
     )
     segments: int = Field(10, ge=2, le=64, description="Number of lumped segments.")
+    rigid_share: float | None = Field(
+        None, ge=0, lt=1,
+        description="Share of the unit's Tw upstream of the penstock that stays rigid (an "
+                    "intake) [pu]; from unit.conduits if absent (all but the last).")
+
+
+def rigid_share(value, unit) -> float:
+    """The share of the unit's Tw upstream of the elastic penstock (rigid) [pu]."""
+    if value.rigid_share is not None:
+        return value.rigid_share
+    conduits = unit.conduits or []
+    if len(conduits) < 2:
+        return 0.0
+    l_over_a = [c.length_m / c.area_m2 for c in conduits]
+    return sum(l_over_a[:-1]) / sum(l_over_a)
 
 
 def pack(value, k):
     if value is None:
-        return (0.0, 0.0, 0.0, 0.0, 0.0)
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     n = value.segments
     tw = k.water_starting_time_s
-    return (1.0, n, tw / n, value.wave_travel_time_s**2 / (tw * n), k.penstock_loss_pu / n)
+    tw_rigid = rigid_share(value, k.plan.unit) * tw
+    tp = tw - tw_rigid
+    return (1.0, n, tp / n, value.wave_travel_time_s**2 / (tp * n), k.penstock_loss_pu / n,
+            tp / n + tw_rigid)
 
 
 def initial_state(packed, k):
@@ -68,9 +92,9 @@ def advance(q, s, dt, h_in, qg):
     l_seg = q[L_SEG]
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
-    for i in range(n):
-        hu = h_in if i == 0 else s[n + i - 1]
-        s[i] += dt / l_seg * (hu - s[n + i] - phi_seg * s[i] * abs(s[i]))
+    s[0] += dt / q[L_FIRST] * (h_in - s[n] - phi_seg * s[0] * abs(s[0]))
+    for i in range(1, n):
+        s[i] += dt / l_seg * (s[n + i - 1] - s[n + i] - phi_seg * s[i] * abs(s[i]))
     for i in range(n - 1):
         s[n + i] += dt / c_seg * (s[i] - s[i + 1])
     # turbine node, half a segment's storage, linearly implicit
@@ -102,7 +126,7 @@ EXTENSION = Extension(
     key="elastic_water_column",
     annotation=ElasticWaterColumn | None,
     field=Field(None),
-    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG"),
+    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG", "L_FIRST"),
     pack=pack,
     point="conduit",
     functions={"active": active, "output": output, "advance": advance},

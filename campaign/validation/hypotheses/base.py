@@ -40,6 +40,10 @@ class Parameter:
     """Whether each identifying test's own estimate must agree with the joint value (a
     parameter that only shapes how a response settles, a level's lag, is known too loosely
     from one test to be checked so)."""
+    grid_points: int | None = None
+    """Points of the global search's grid over the range, if not the default for the
+    hypothesis' number of parameters (a resonance's parameter, whose misfit has a minimum at
+    each mode of the plant, needs a finer grid)."""
 
 
 @dataclass(frozen=True)

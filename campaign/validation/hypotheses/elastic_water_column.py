@@ -19,7 +19,11 @@ def apply(plan, v):
 
 HYPOTHESIS = Hypothesis(
     "elastic_water_column",
-    (Parameter("wave_travel_time_s", 0.05, 1.0, _start, "wave travel time L/a"),),
+    # a minimum of the misfit where each of the model's modes meets one of the plant's: a
+    # grid of 32 points, 11 % apart (a valley is about 12 % wide), up to 1.5 s so that a 1 s
+    # penstock is not at the range's edge
+    (Parameter("wave_travel_time_s", 0.05, 1.5, _start, "wave travel time L/a",
+               grid_points=32),),
     apply,
     "a resonance of power and head at 1/(4 Te) that the rigid column does not have",
     "the frequency sweep above 0.3 Hz (Test #2)",
