@@ -43,7 +43,7 @@ def rich_plan(table: bool = False) -> dict:
     data["extensions"] = {
         "servo_dead_time_s": 0.05, "backlash_pu": 0.002, "power_transducer_lag_s": 0.05,
         "frequency_transducer_lag_s": 0.02,
-        "elastic_water_column": {"wave_travel_time_s": 0.3, "segments": 6},
+        "elastic_water_column": {"wave_travel_time_s": 0.3, "segments": 6, "rigid_share": 0.1},
         "surge_tank": {"tunnel_length_m": 2000, "tunnel_area_m2": 30, "tank_area_m2": 300,
                        "tunnel_head_loss_m": 0.5},
         "tailwater_rise": {"rise_m_per_m3s": 0.005, "lag_s": 10},
