@@ -229,3 +229,40 @@ def test_the_extensions_switched_on_add_their_blocks_to_their_points_diagram(pla
         on = plan.model_copy(update={"extensions": plan.extensions.model_copy(
             update={e.key: e.on})})
         assert diagram_blocks(on, e.point) == [e.diagram(e.on, plan)], e.key
+
+
+# ----------------------------------------------------------------- the validation chapter
+
+
+def test_the_validation_chapter_gives_the_causes_correlations_and_marks_screened_trials(plan):
+    from campaign.report.chapters.validation import validation_chapter
+    from campaign.results_io import from_json
+    from campaign.validation.records import Validation
+
+    pair = "water_starting_time.water_starting_time_s ~ servo_dead_time.dead_time_s"
+    v = from_json(Validation, {
+        "tests": [1], "verdict": "extended",
+        "causes": [{"name": "servo_dead_time", "parameters": {"dead_time_s": 0.25}},
+                   {"name": "water_starting_time",
+                    "parameters": {"water_starting_time_s": 1.9}}],
+        "ranking": [
+            {"name": "servo_dead_time", "round": 1, "delta_bic": -900.0,
+             "residual_share_removed": 0.9, "cross_validation": "2/2", "kept": True,
+             "parameters": {"dead_time_s": 0.25}},
+            {"name": "backlash", "round": 1, "delta_bic": None, "residual_share_removed": 0.0,
+             "cross_validation": "0/0", "kept": False, "parameters": {"backlash_pu": 0.0007},
+             "reasons": ["no point of its range removes 5 % of the misfit"]},
+            {"name": "water_starting_time", "round": 2, "delta_bic": -60.0,
+             "residual_share_removed": 0.5, "cross_validation": "2/2", "kept": True,
+             "parameters": {"water_starting_time_s": 1.9}, "correlation": {pair: -0.4213}},
+        ]})
+    run = SimpleNamespace(plan=plan)
+    chapter = validation_chapter(run, FigureList(), SimpleNamespace(validation=v,
+                                                                   overlay=lambda n: None))
+    assert chapter["correlations"] == [(pair, "-0.42")]
+    rows = {r[1]: r for r in chapter["ranking"]}
+    assert rows["servo_dead_time"][4] == "2/2" and rows["servo_dead_time"][6] == \
+        "dead_time_s = 0.25"
+    # stopped by the screening: no ΔBIC, no cross-validation, its grid's best point said so
+    assert rows["backlash"][2] == "–" and rows["backlash"][4] == "–"
+    assert rows["backlash"][6] == "not fitted; the grid's best point: backlash_pu = 0.0007"

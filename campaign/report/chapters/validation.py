@@ -60,6 +60,9 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
     for c in v.causes:
         params = [(k, fmt(val), fmt(c.uncertainty.get(k))) for k, val in c.parameters.items()]
         causes.append({"name": c.name, "params": params, "evidence": c.evidence})
+    kept = {c.name for c in v.causes}
+    correlations = [(pair, fmt_fixed(r, 2)) for t in v.ranking if t.kept and t.name in kept
+                    for pair, r in t.correlation.items()]
     nrmse = []  # the NRMSE of the changes (validation.json's change_nrmse)
     for n, sigs in v.change_nrmse.items():
         for sig, e in sigs.items():
@@ -95,6 +98,7 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
         "warnings": v.warnings,
         "tests": v.tests,
         "causes": causes,
+        "correlations": correlations,
         "nrmse": nrmse,
         "nrmse_definition": v.change_nrmse_definition,
         "ranking": ranking,
