@@ -316,3 +316,95 @@ def servo_diagram(valve_gain_per_s: float, valve_time_constant_s: float,
         c.dot(x_fb, y)
         c.arrow([(x_fb, y), (x_fb, 0.5), (x_sum, 0.5), (x_sum, y - 0.22)])
     return c.fig
+
+
+def pss_diagram(bands, output_limit_pu: float, exciter_gain_pu: float,
+                voltage_transducer_s: float, load_voltage_coefficient_np: float) -> Figure:
+    """The PSS emulator and the excitation system in a closed loop test (Figure 21).
+
+    A PSS model makes a voltage set-point correction from the island's frequency deviation
+    (each band: a washout, a gain, its lead-lags; the bands summed and limited); a static
+    excitation system (proportional gain KA, voltage transducer TR) turns it into the
+    simulated voltage deviation ΔV; the load's electric power varies with it by Np
+    (``Sim_pelec = P_load,0 · (1 + Np·ΔV) + ΔP_step``).
+
+    Parameters
+    ----------
+    bands : sequence of (name, washout_s, gain_pu, lead_lags)
+        The PSS bands: Tw [s], Ks [pu], and ``lead_lags`` a sequence of (lead [s], lag [s]).
+    output_limit_pu : float
+        The PSS output's limit, ± [pu].
+    exciter_gain_pu, voltage_transducer_s : float
+        KA [pu/pu] and TR [s].
+    load_voltage_coefficient_np : float
+        Np [pu/pu].
+    """
+    bands = list(bands) or [("", 0.0, 0.0, ())]
+    nb = len(bands)
+    height = 3.2 + 1.1 * nb
+    with house_style():
+        c = _Canvas(15.0, height, 0.62 * height)
+        y_top = height - 0.8
+        x_in = 1.55
+        c.text(0.1, y_top + 0.45, "Δf", ha="left", va="bottom", color=COLORS["test"])
+        c.text(0.1, y_top + 0.2, "island", ha="left", va="bottom", fontsize=6,
+               color=COLORS["load"])
+        c.ax.plot([0.1, x_in - 0.25], [y_top + 0.15, y_top + 0.15], color="#222222", lw=0.8)
+        rows_y = [y_top - 1.1 * i for i in range(nb)]
+        c.ax.plot([x_in - 0.25, x_in - 0.25], [rows_y[-1], y_top + 0.15], color="#222222",
+                  lw=0.8)
+        ends = []
+        for (name, tw, ks, lead_lags), y in zip(bands, rows_y, strict=True):
+            blocks = [f"s·Tw / (1 + s·Tw)\nTw = {tw:g} s", f"Ks\n{ks:g} pu"]
+            blocks += [f"(1 + {a:g}·s) / (1 + {b:g}·s)" for a, b in lead_lags]
+            x = x_in - 0.25
+            if name:
+                c.text(x + 0.1, y + 0.35, f"{name} band", ha="left", va="bottom", fontsize=6,
+                       color=COLORS["load"])
+            for text in blocks:
+                width = 0.115 * max(len(t) for t in text.split("\n")) + 0.4
+                c.arrow([(x, y), (x + 0.4, y)])
+                x += 0.4
+                c.block(x + width / 2, y, text)
+                x += width
+            ends.append(x)
+        x_sum = max(ends) + 0.5
+        if nb > 1:  # the bands summed
+            for x, y in zip(ends, rows_y, strict=True):
+                if y == y_top:
+                    c.arrow([(x, y), (x_sum - 0.22, y)])
+                else:
+                    c.arrow([(x, y), (x_sum, y), (x_sum, y_top - 0.22)])
+            c.summer(x_sum, y_top, {"w": "+", "s": "+"})
+            x_out = x_sum + 0.22
+        else:
+            x_out = ends[0]
+        _, r_lim, _, _ = c.block(x_out + 1.15, y_top, f"limits\n±{output_limit_pu:g} pu")
+        c.arrow([(x_out, y_top), (x_out + 1.15 - (r_lim - x_out - 1.15), y_top)])
+        # down to the exciter's row
+        y_ex = 1.45
+        x_down = r_lim + 0.4
+        c.arrow([(r_lim, y_top), (x_down, y_top), (x_down, y_ex + 1.0), (0.9, y_ex + 1.0),
+                 (0.9, y_ex), (1.38, y_ex)], "ΔV_PSS: voltage set-point correction", label_at=2)
+        c.summer(1.6, y_ex, {"w": "+", "s": "−"})
+        _, r_ka, _, _ = c.block(2.85, y_ex, f"KA\n{exciter_gain_pu:g} pu/pu")
+        c.arrow([(1.82, y_ex), (2.85 - (r_ka - 2.85), y_ex)])
+        x_v = r_ka + 0.8
+        c.arrow([(r_ka, y_ex), (x_v + 0.9, y_ex)], "ΔV")
+        c.dot(x_v, y_ex)
+        # the voltage transducer's feedback, beneath
+        l_tr, _, _, _ = c.block(x_v - 1.7, 0.45,
+                                f"1 / (1 + TR·s)\nTR = {voltage_transducer_s:g} s")
+        c.arrow([(x_v, y_ex), (x_v, 0.45), (x_v - 1.7 + (x_v - 1.7 - l_tr), 0.45)])
+        c.arrow([(l_tr, 0.45), (1.6, 0.45), (1.6, y_ex - 0.22)])
+        _, r_np, _, _ = c.block(x_v + 2.35, y_ex, f"× P_load,0 · Np\nNp = "
+                                f"{load_voltage_coefficient_np:g} pu/pu")
+        x_s2 = r_np + 0.7
+        c.arrow([(r_np, y_ex), (x_s2 - 0.22, y_ex)])
+        c.summer(x_s2, y_ex, {"w": "+", "n": "+"})
+        c.arrow([(x_s2, y_ex + 0.9), (x_s2, y_ex + 0.22)], "P_load,0 + ΔP_step",
+                label_pos="left")
+        c.arrow([(x_s2 + 0.22, y_ex), (14.9, y_ex)], "Sim_pelec")
+        c.text(14.9, y_ex - 0.3, "the island's load", ha="right", va="top", fontsize=6,
+               color=COLORS["load"])
+    return c.fig

@@ -2,29 +2,74 @@
 
 Each function lays out one figure of the methodology (the figure numbers in the docstrings
 are the methodology's) in the house style of :mod:`campaign.report.style`; none reads a file
-or knows about a run. Every axis carries its quantity and unit ("Time [s]", "Frequency
-deviation [pu]"). Long records are thinned for drawing by a min-max envelope, which keeps
-every peak.
+or knows about a run. Every axis carries its quantity and unit: the curves are given in per
+unit and drawn in the engineering unit of their :class:`Axis` (MW, mHz or Hz, % stroke, m),
+with the per-unit scale on a secondary axis on the right. Long records are thinned for
+drawing by a min-max envelope, which keeps every peak.
+
+Legends are drawn above the axes, never over the data; each figure remembers the curves it
+drew (:func:`campaign.report.style.record_curve`), which is its CSV.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from .style import COLORS, house_style, new_figure
+from .style import (
+    COLORS,
+    MODEL_COLORS,
+    RAW_ALPHA,
+    TEXT_WIDTH_IN,
+    house_style,
+    new_figure,
+    record_curve,
+)
 
 TIME_LABEL = "Time [s]"
-MAX_POINTS = 2400
-"""Most points drawn per curve (min-max envelope beyond)."""
+MAX_POINTS = 1600
+"""Most points drawn per curve (min-max envelope beyond): ten per millimetre of a figure."""
+ZOOM_POINTS = 800
+"""Most points drawn per curve of a zoom panel."""
+PU_MARGIN_IN = 0.62
+"""Right margin of a figure with a per-unit axis on the right [in]."""
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A vertical axis: its label in an engineering unit, how many of that unit 1 pu is, and
+    the label of the per-unit scale drawn on the right (none when ``pu_label`` is None).
+
+    The curves of a figure are in per unit; they are drawn multiplied by ``per_pu``.
+    """
+
+    label: str
+    per_pu: float = 1.0
+    pu_label: str | None = None
+
+    @property
+    def unit(self) -> str:
+        """The unit in the label's brackets (``'MW'``), or ``''``."""
+        return _unit_of(self.label)
+
+
+def _unit_of(label: str) -> str:
+    if "[" in label and label.endswith("]"):
+        return label[label.rindex("[") + 1:-1]
+    return ""
+
+
+def _as_axis(a) -> Axis:
+    return a if isinstance(a, Axis) else Axis(str(a))
 
 
 @dataclass(frozen=True)
 class Series:
-    """One curve of a time plot."""
+    """One curve of a time plot [pu], named by ``signal`` (its bench name) when it is one."""
 
     label: str
     time_s: np.ndarray
@@ -32,6 +77,8 @@ class Series:
     color: str | None = None
     style: str = "-"
     width: float | None = None
+    signal: str | None = None
+    alpha: float | None = None
 
 
 def thin(time_s, values, max_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -65,19 +112,69 @@ def _window(ax, window: tuple[float, float] | None):
         ax.set_xlim(*window)
 
 
-def _clip(s: Series, window):
+def _clip(t, y, window):
+    t = np.asarray(t)
+    y = np.asarray(y)
     if window is None:
-        return s.time_s, s.values
-    t = np.asarray(s.time_s)
+        return t, y
     m = (t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)
-    return t[m], np.asarray(s.values)[m]
+    return t[m], y[m]
 
 
-def _plot_series(ax, series: Sequence[Series], window=None):
-    for s in series:
-        t, y = thin(*_clip(s, window))
+def initial_level(time_s, values, start_s: float | None) -> float:
+    """The level before the disturbance: the mean of the samples before ``start_s`` (the
+    first sample when there are none) [the values' unit]."""
+    t = np.asarray(time_s, dtype=float)
+    y = np.asarray(values, dtype=float)
+    if start_s is None:
+        return float(y[0])
+    pre = t < start_s
+    return float(np.mean(y[pre])) if pre.any() else float(y[0])
+
+
+def _column(axis: Axis, s_label: str) -> str:
+    quantity = axis.label.rsplit(" [", 1)[0]
+    unit = axis.unit
+    return f"{quantity}: {s_label}" + (f" [{unit}]" if unit else "")
+
+
+def _plot_series(ax, series: Sequence[Series], window=None, axis: Axis | None = None,
+                 record: bool = True, points: int | None = None, offsets=None):
+    """Draw the curves (in ``axis``' unit); record them for the CSV unless ``record`` is
+    False (a zoom panel repeats curves drawn already)."""
+    axis = axis or Axis("")
+    fig = ax.figure
+    for i, s in enumerate(series):
+        t, y = thin(*_clip(s.time_s, s.values, window), points)
+        off = 0.0 if offsets is None else offsets[i]
+        y = (y - off) * axis.per_pu
+        label = s.label if s.alpha is None else "_" + s.label
         # within the autoscaled limits: no clip path (cheaper to draw in the PDF)
-        ax.plot(t, y, s.style, label=s.label, color=s.color, lw=s.width, clip_on=False)
+        (line,) = ax.plot(t, y, s.style, label=label, color=s.color, lw=s.width,
+                          alpha=s.alpha, clip_on=False, zorder=1.5 if s.alpha else 2)
+        if s.signal is not None:
+            line.set_gid(f"signal-{s.signal}-{id(line):x}")
+        if record:
+            record_curve(fig, t, y, TIME_LABEL, _column(axis, s.label))
+
+
+def _pu_axis(ax, axis: Axis):
+    """The per-unit scale on the right of ``ax`` (none for an axis in pu)."""
+    if axis.pu_label is None or axis.per_pu == 1.0:
+        return None
+    k = axis.per_pu
+    sec = ax.secondary_yaxis("right", functions=(lambda v: v / k, lambda v: v * k))
+    sec.set_ylabel(axis.pu_label)
+    sec.tick_params(labelsize=6.5, colors="#555555")
+    sec.yaxis.label.set_color("#555555")
+    return sec
+
+
+def _margins(axis_list) -> dict:
+    """The right margin: room for a per-unit scale when any axis has one."""
+    if any(a.pu_label is not None and a.per_pu != 1.0 for a in axis_list):
+        return {"right": PU_MARGIN_IN}
+    return {}
 
 
 def _disturbance_line(ax, start_s):
@@ -85,46 +182,96 @@ def _disturbance_line(ax, start_s):
         ax.axvline(start_s, color=COLORS["load"], lw=0.6, ls=":", zorder=0)
 
 
-def _legend(ax, series):
-    if len(series) > 1:
-        ax.legend(loc="best")
+def figure_legend(fig: Figure, axes, min_entries: int = 2) -> None:
+    """One legend for the figure, in rows above its axes (never over the data): the entries
+    of every axis, each label once. The figure grows by the legend's height, so the axes
+    keep their size. None when fewer than ``min_entries`` entries."""
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    if len(labels) < min_entries:
+        return
+    w, h = fig.get_size_inches()
+    pars = fig.subplotpars
+    avail = (pars.right - pars.left) * w
+    entry = max(0.06 * len(lab) + 0.45 for lab in labels)  # 7 pt text, its line
+    ncols = max(1, min(len(labels), int(avail // entry)))
+    rows = math.ceil(len(labels) / ncols)
+    extra = 0.17 * rows + 0.1
+    top_in = (1 - pars.top) * h
+    bottom_in = pars.bottom * h
+    fig.set_size_inches(w, h + extra)
+    fig.subplots_adjust(top=1 - (top_in + extra) / (h + extra), bottom=bottom_in / (h + extra))
+    fig.legend(handles, labels, loc="lower left", ncols=ncols,
+               bbox_to_anchor=(pars.left, 1 - (top_in + extra - 0.06) / (h + extra)),
+               bbox_transform=fig.transFigure, borderpad=0.3, handletextpad=0.5)
 
 
-def time_plot(series: Sequence[Series], ylabel: str, start_s: float | None = None,
-              window: tuple[float, float] | None = None, height_in: float = 2.5,
-              hlines: Sequence[tuple[float, str]] = ()) -> Figure:
+def _zoom_panel(ax, series, axis, zoom, start_s, offsets=None):
+    """The zoom panel: the curves over ``zoom`` = (from [s], to [s], title)."""
+    t0, t1, title = zoom
+    _disturbance_line(ax, start_s)
+    _plot_series(ax, series, (t0, t1), axis, record=False, points=ZOOM_POINTS,
+                 offsets=offsets)
+    ax.set_xlim(t0, t1)
+    ax.set_title(title, loc="left")
+    ax.set_xlabel(TIME_LABEL)
+
+
+def time_plot(series: Sequence[Series], ylabel, start_s: float | None = None,
+              window: tuple[float, float] | None = None, height_in: float = 2.4,
+              hlines: Sequence[tuple[float, str]] = (),
+              zoom: tuple[float, float, str] | None = None) -> Figure:
     """Signals against time on one axis (the common layout of Figures 8, 10, 12, 15-20).
 
     Parameters
     ----------
     series : sequence of Series
-        The curves.
-    ylabel : str
-        Quantity and unit of the vertical axis, e.g. "Frequency deviation [pu]".
+        The curves [pu].
+    ylabel : Axis or str
+        The vertical axis: quantity, engineering unit and its per-unit scale (a str is an
+        axis in per unit, e.g. "Frequency deviation [pu]").
     start_s : float, optional
         The disturbance, drawn as a dotted vertical line [s].
     window : (float, float), optional
         Time range shown [s].
-    hlines : sequence of (value, label)
+    hlines : sequence of (value [pu], label)
         Horizontal reference lines (limits, settings).
+    zoom : (float, float, str), optional
+        A zoom panel on the right over (from [s], to [s]), with its title: where a verdict
+        is made (the PID's jump, the gate's first opening).
     """
+    axis = _as_axis(ylabel)
     with house_style():
-        fig = new_figure(height_in)
-        ax = fig.subplots()
-        _disturbance_line(ax, start_s)
-        for value, label in hlines:
-            ax.axhline(value, color=COLORS["mark"], lw=0.7, ls="--", label=label or "_nolegend_")
-        _plot_series(ax, series, window)
-        ax.set_xlabel(TIME_LABEL)
-        ax.set_ylabel(ylabel)
-        _window(ax, window)
-        _legend(ax, series)
+        fig = new_figure(height_in, **_margins([axis]))
+        if zoom is None:
+            axes = [fig.subplots()]
+        else:
+            axes = list(fig.subplots(1, 2, width_ratios=[1.7, 1]))
+        for ax in axes:
+            _disturbance_line(ax, start_s)
+            for value, label in hlines:
+                ax.axhline(value * axis.per_pu, color=COLORS["mark"], lw=0.7, ls="--",
+                           label=label or "_nolegend_")
+        _plot_series(axes[0], series, window, axis)
+        axes[0].set_xlabel(TIME_LABEL)
+        axes[0].set_ylabel(axis.label)
+        _window(axes[0], window)
+        if zoom is not None:
+            _zoom_panel(axes[1], series, axis, zoom, start_s)
+            if hlines:
+                axes[1].autoscale(axis="y")
+        _pu_axis(axes[-1], axis)
+        figure_legend(fig, axes)
     return fig
 
 
 def power_with_water_hammer(series: Sequence[Series], start_s: float, hammer: dict | None,
                             window: tuple[float, float] | None = None,
-                            zoom_s: float = 8.0, ylabel: str = "Power [pu]") -> Figure:
+                            zoom_s: float = 8.0, ylabel="Power [pu]") -> Figure:
     """Power after a gate movement, the water hammer marked (Figure 9).
 
     Two panels: the record (left) and the first ``zoom_s`` seconds after the disturbance
@@ -139,76 +286,227 @@ def power_with_water_hammer(series: Sequence[Series], start_s: float, hammer: di
     hammer : dict, optional
         The analysis' water hammer of the first series: ``depth_pu`` (signed),
         ``time_to_extreme_s``, ``duration_s``; none marked if absent or zero.
+    ylabel : Axis or str
+        The power's axis (MW, pu on the right).
     """
+    axis = _as_axis(ylabel)
     with house_style():
-        fig = new_figure(2.6, top=0.3)
+        fig = new_figure(2.5, top=0.3, **_margins([axis]))
         ax_full, ax_zoom = fig.subplots(1, 2, width_ratios=[1.5, 1])
-        for ax in (ax_full, ax_zoom):
-            _disturbance_line(ax, start_s)
-        _plot_series(ax_full, series, window)
+        _disturbance_line(ax_full, start_s)
+        _plot_series(ax_full, series, window, axis)
         _window(ax_full, window)
-        zoom = (start_s - 0.5, start_s + zoom_s)
-        _plot_series(ax_zoom, series, zoom)
-        ax_zoom.set_xlim(*zoom)
-        ax_full.set_ylabel(ylabel)
-        ax_zoom.set_ylabel(ylabel)
+        _zoom_panel(ax_zoom, series, axis, (start_s - 0.5, start_s + zoom_s,
+                                            f"First {zoom_s:g} s"), start_s)
+        ax_full.set_ylabel(axis.label)
         ax_full.set_xlabel(TIME_LABEL)
-        ax_zoom.set_xlabel(TIME_LABEL)
-        ax_zoom.set_title(f"First {zoom_s:g} s", loc="left")
         if hammer and hammer.get("depth_pu") and series:
             first = series[0]
             t = np.asarray(first.time_s)
-            y = np.asarray(first.values)
+            y = np.asarray(first.values) * axis.per_pu
             t_ext = start_s + float(hammer.get("time_to_extreme_s") or 0.0)
             y_ext = float(np.interp(t_ext, t, y))
             y0 = float(np.interp(start_s, t, y))
             ax_zoom.plot([t_ext], [y_ext], "o", color=COLORS["mark"], ms=4, zorder=5)
             ax_zoom.axhline(y0, color=COLORS["mark"], lw=0.5, ls="--")
             depth = float(hammer["depth_pu"])
+            size = f"{depth * axis.per_pu:+.3g} {axis.unit}, " if axis.per_pu != 1 else ""
             ax_zoom.annotate(
-                f"water hammer\n{100 * depth:+.1f} %, {float(hammer.get('duration_s') or 0):.1f} s",
-                xy=(t_ext, y_ext), xytext=(0.45, 0.15 if depth < 0 else 0.8),
+                f"water hammer\n{size}{100 * depth:+.1f} %, "
+                f"{float(hammer.get('duration_s') or 0):.1f} s",
+                xy=(t_ext, y_ext), xytext=(0.45, 0.12 if depth < 0 else 0.8),
                 textcoords="axes fraction", color=COLORS["mark"], fontsize=7,
                 arrowprops={"arrowstyle": "->", "color": COLORS["mark"], "lw": 0.7},
+                bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none"},
             )
-        _legend(ax_full, series)
+        _pu_axis(ax_zoom, axis)
+        figure_legend(fig, [ax_full])
     return fig
 
 
-def stacked_time_plot(panels: Sequence[tuple[Sequence[Series], str]], start_s=None,
+def stacked_time_plot(panels: Sequence[tuple[Sequence[Series], object]], start_s=None,
                       window=None, marks: Sequence[tuple[float, str]] = (),
                       height_in: float = 3.4) -> Figure:
     """Several time plots sharing the time axis (gate and power of a gate ramp).
 
     Parameters
     ----------
-    panels : sequence of (series, ylabel)
+    panels : sequence of (series, Axis or str)
         One axis each, top to bottom.
     marks : sequence of (time_s, label)
-        Instants marked on every panel (the gate's and the power's first movements).
+        Instants marked on every panel (the gate's and the power's first movements), each
+        with its own dash and an entry of the legend (labels never overlap).
     """
+    dashes = ["--", "-.", ":"]
     with house_style():
-        fig = new_figure(height_in)
+        fig = new_figure(height_in, **_margins([_as_axis(a) for _, a in panels]))
         axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
         for ax, (series, ylabel) in zip(axes, panels, strict=True):
+            axis = _as_axis(ylabel)
             _disturbance_line(ax, start_s)
-            _plot_series(ax, series, window)
-            for t_mark, _label in marks:
-                ax.axvline(t_mark, color=COLORS["mark"], lw=0.7, ls="--")
-            ax.set_ylabel(ylabel)
-            _legend(ax, series)
-        for t_mark, label in marks:
-            axes[0].annotate(label, xy=(t_mark, 1.0), xycoords=("data", "axes fraction"),
-                             xytext=(3, -10), textcoords="offset points", fontsize=7,
-                             color=COLORS["mark"])
+            _plot_series(ax, series, window, axis)
+            for k, (t_mark, label) in enumerate(marks):
+                ax.axvline(t_mark, color=COLORS["mark"], lw=0.8, ls=dashes[k % len(dashes)],
+                           label=label)
+            ax.set_ylabel(axis.label)
+            _pu_axis(ax, axis)
         _window(axes[-1], window)
         axes[-1].set_xlabel(TIME_LABEL)
+        figure_legend(fig, axes)
+    return fig
+
+
+@dataclass(frozen=True)
+class Overlay:
+    """A record against its models, for :func:`overlay_plot` (every curve in pu).
+
+    Attributes
+    ----------
+    measured : Series
+        The record as it is; drawn light behind ``filtered`` when there is one.
+    models : sequence of Series
+        The models' curves (their colour and dash are the model's).
+    filtered : Series, optional
+        The record filtered (the methodology's Butterworth view).
+    residual : bool
+        Whether the residuals (record − model) are drawn in the panel below.
+    """
+
+    measured: Series
+    models: Sequence[Series] = ()
+    filtered: Series | None = None
+    residual: bool = True
+
+
+@dataclass(frozen=True)
+class Residual:
+    """One residual curve of an :class:`Overlay`: the record (filtered if it is) less one
+    model, on the record's samples [pu]."""
+
+    label: str
+    time_s: np.ndarray
+    values: np.ndarray
+    color: str | None = None
+    style: str = "-"
+
+
+def residuals(o: Overlay, deviation_start_s: float | None = None) -> list[Residual]:
+    """The residuals of an overlay: the record (filtered when it is) less each model, the
+    model interpolated on the record's samples [pu]. With ``deviation_start_s``, each curve
+    less its level before the disturbance first (the residual of the changes)."""
+    ref = o.filtered or o.measured
+    t = np.asarray(ref.time_s, dtype=float)
+    y = np.asarray(ref.values, dtype=float)
+    if deviation_start_s is not None:
+        y = y - initial_level(o.measured.time_s, o.measured.values, deviation_start_s)
+    out = []
+    for m in o.models:
+        tm = np.asarray(m.time_s, dtype=float)
+        ym = np.asarray(m.values, dtype=float)
+        if deviation_start_s is not None:
+            ym = ym - initial_level(tm, ym, deviation_start_s)
+        inside = (t >= tm[0]) & (t <= tm[-1])
+        r = np.full_like(y, np.nan)
+        r[inside] = y[inside] - np.interp(t[inside], tm, ym)
+        out.append(Residual(f"{ref.label.split(',')[0]} − {m.label}", t, r, m.color, m.style))
+    return out
+
+
+def overlay_plot(overlays: Sequence[Overlay], ylabel, start_s: float | None = None,
+                 window: tuple[float, float] | None = None,
+                 zoom: tuple[float, float, str] | None = None, deviation: bool = False,
+                 height_in: float = 2.3, residual_height_in: float = 0.95) -> Figure:
+    """Records against their models (Figures 18-20, the validation's overlays): the record
+    filtered with the raw trace light behind, the models, and a panel of the residuals
+    (record − model) beneath.
+
+    Parameters
+    ----------
+    overlays : sequence of Overlay
+        The records of one quantity (the mechanical power and the load...), each with its
+        models.
+    ylabel : Axis or str
+        The quantity's axis ("Gate stroke change [%]", pu on the right).
+    deviation : bool
+        Draw each curve less its level before the disturbance (``start_s``): an offset of the
+        initial level (a classical model's stroke) then hides no dynamics.
+    zoom : (float, float, str), optional
+        A zoom panel on the right over (from [s], to [s]) with its title (the water hammer).
+    """
+    axis = _as_axis(ylabel)
+    res_axis = Axis(f"Test − model [{axis.unit}]" if axis.unit else "Test − model",
+                    axis.per_pu, None)
+    dev = start_s if deviation else None
+    with_res = any(o.residual and o.models for o in overlays)
+    curves: list[Series] = []
+    for o in overlays:
+        if o.filtered is not None:
+            raw = o.measured
+            curves.append(Series(raw.label, raw.time_s, raw.values, raw.color, "-", 0.6,
+                                 raw.signal, RAW_ALPHA))
+            curves.append(o.filtered)
+        else:
+            curves.append(o.measured)
+        curves.extend(o.models)
+    offsets = ([initial_level(c.time_s, c.values, dev) for c in curves]
+               if dev is not None else None)
+    res = [r for o in overlays if o.residual for r in residuals(o, dev)]
+    res_series = [Series(r.label, r.time_s, r.values, r.color, r.style, None) for r in res]
+    with house_style():
+        rows = 2 if with_res else 1
+        total = height_in + (residual_height_in if with_res else 0.0)
+        fig = new_figure(total, **_margins([axis]))
+        ratios = [height_in, residual_height_in] if with_res else [1]
+        grid = fig.add_gridspec(rows, 2 if zoom else 1, height_ratios=ratios,
+                                width_ratios=[1.7, 1] if zoom else None,
+                                hspace=0.12 * rows)
+        ax = fig.add_subplot(grid[0, 0])
+        _disturbance_line(ax, start_s)
+        _plot_series(ax, curves, window, axis, offsets=offsets)
+        ax.set_ylabel(axis.label)
+        _window(ax, window)
+        main_axes = [ax]
+        if with_res:
+            ax_r = fig.add_subplot(grid[1, 0], sharex=ax)
+            ax.tick_params(labelbottom=False)
+            _disturbance_line(ax_r, start_s)
+            ax_r.axhline(0.0, color="black", lw=0.5)
+            for s in res_series:
+                s = Series("_" + s.label, s.time_s, s.values, s.color, s.style)
+                t, y = thin(*_clip(s.time_s, s.values, window))
+                ax_r.plot(t, y * axis.per_pu, s.style, color=s.color, clip_on=False,
+                          label=s.label)
+                record_curve(fig, t, y * axis.per_pu, TIME_LABEL,
+                             _column(res_axis, s.label[1:]))
+            ax_r.set_ylabel(res_axis.label.replace(" [", "\n["))
+            ax_r.set_xlabel(TIME_LABEL)
+            _window(ax_r, window)
+        else:
+            ax.set_xlabel(TIME_LABEL)
+        if zoom is not None:
+            az = fig.add_subplot(grid[0, 1])
+            _zoom_panel(az, curves, axis, zoom, start_s, offsets)
+            if with_res:
+                az.set_xlabel("")
+                az_r = fig.add_subplot(grid[1, 1], sharex=az)
+                az.tick_params(labelbottom=False)
+                az_r.axhline(0.0, color="black", lw=0.5)
+                _disturbance_line(az_r, start_s)
+                for s in res_series:
+                    t, y = thin(*_clip(s.time_s, s.values, zoom[:2]), ZOOM_POINTS)
+                    az_r.plot(t, y * axis.per_pu, s.style, color=s.color, clip_on=False)
+                az_r.set_xlim(*zoom[:2])
+                az_r.set_xlabel(TIME_LABEL)
+            _pu_axis(az, axis)
+        else:
+            _pu_axis(ax, axis)
+        figure_legend(fig, main_axes)
     return fig
 
 
 @dataclass(frozen=True)
 class BodeCurve:
-    """One measured frequency response for :func:`bode`."""
+    """One frequency response for :func:`bode` (measured, or a model's)."""
 
     label: str
     f_hz: np.ndarray
@@ -216,40 +514,52 @@ class BodeCurve:
     phase_deg: np.ndarray
     coherence: np.ndarray
     color: str | None = None
+    style: str = "-"
+    signal: str | None = None
+    judged: bool = field(default=True)
+    """Whether its points of low coherence are greyed (a measurement's; a model's are not)."""
 
 
 def bode(curves: Sequence[BodeCurve], resonance_hz: float | None = None,
          min_coherence: float = 0.9, gain_unit: str = "pu/pu") -> Figure:
     """Gain [dB] and phase [deg] against frequency on a logarithmic axis (Figure 11).
 
-    Points whose coherence is below ``min_coherence`` are drawn grey: the analysis does not
-    trust them. The resonance, when given, is marked on both panels.
+    Points of a measured curve whose coherence is below ``min_coherence`` are drawn grey:
+    the analysis does not trust them. The resonance, when given, is marked on both panels.
     """
     with house_style():
-        fig = new_figure(4.2)
+        fig = new_figure(3.9)
         ax_g, ax_p = fig.subplots(2, 1, sharex=True)
+        low = False
         for c in curves:
             f = np.asarray(c.f_hz)
             g = 20 * np.log10(np.maximum(np.asarray(c.gain), 1e-12))
             p = np.asarray(c.phase_deg)
-            ok = np.asarray(c.coherence) >= min_coherence
-            (line,) = ax_g.semilogx(f, np.where(ok, g, np.nan), "-", color=c.color, label=c.label)
-            ax_p.semilogx(f, np.where(ok, p, np.nan), "-", color=line.get_color())
+            ok = (np.asarray(c.coherence) >= min_coherence) if c.judged else np.ones(f.size, bool)
+            (line,) = ax_g.semilogx(f, np.where(ok, g, np.nan), c.style, color=c.color,
+                                    label=c.label)
+            ax_p.semilogx(f, np.where(ok, p, np.nan), c.style, color=line.get_color())
+            if c.signal is not None:
+                line.set_gid(f"signal-{c.signal}-{id(line):x}")
             if (~ok).any():
+                low = True
                 ax_g.semilogx(f[~ok], g[~ok], ".", color=COLORS["grey"], ms=3)
                 ax_p.semilogx(f[~ok], p[~ok], ".", color=COLORS["grey"], ms=3)
-        if any((np.asarray(c.coherence) < min_coherence).any() for c in curves):
+            record_curve(fig, f, g, "Frequency [Hz]", f"{c.label}: gain [dB, {gain_unit}]")
+            record_curve(fig, f, p, "Frequency [Hz]", f"{c.label}: phase [deg]")
+            if c.judged:
+                record_curve(fig, f, np.asarray(c.coherence), "Frequency [Hz]",
+                             f"{c.label}: coherence [-]")
+        if low:
             ax_g.plot([], [], ".", color=COLORS["grey"], label=f"coherence < {min_coherence:g}")
         if resonance_hz is not None and np.isfinite(resonance_hz):
             for ax in (ax_g, ax_p):
-                ax.axvline(resonance_hz, color=COLORS["mark"], lw=0.8, ls="--")
-            ax_g.annotate(f"resonance {resonance_hz:.2f} Hz", xy=(resonance_hz, 1.0),
-                          xycoords=("data", "axes fraction"), xytext=(4, -10),
-                          textcoords="offset points", color=COLORS["mark"], fontsize=7)
+                ax.axvline(resonance_hz, color=COLORS["mark"], lw=0.8, ls="--",
+                           label=f"resonance {resonance_hz:.2f} Hz" if ax is ax_g else None)
         ax_g.set_ylabel(f"Gain [dB, {gain_unit}]")
         ax_p.set_ylabel("Phase [deg]")
         ax_p.set_xlabel("Frequency [Hz]")
-        ax_g.legend(loc="lower left", ncols=2)
+        figure_legend(fig, [ax_g], min_entries=1)
     return fig
 
 
@@ -268,19 +578,21 @@ def characteristic(x_curve, curves: Sequence[tuple[str, np.ndarray, str, str]],
         Measured (or tabulated) points.
     """
     with house_style():
-        fig = new_figure(2.7, 4.6)
+        fig = new_figure(2.6, 4.6)
         ax = fig.subplots()
         for label, y, color, style in curves:
             ax.plot(x_curve, y, style, color=color, label=label)
+            record_curve(fig, np.asarray(x_curve), np.asarray(y), xlabel, f"{label}, {ylabel}")
         markers = ["o", "s", "^", "D"]
         for k, (label, x, y) in enumerate(points):
             ax.plot(x, y, markers[k % len(markers)], mfc="none", mew=0.9,
                     color=[COLORS["test"], COLORS["second"], COLORS["load"]][k % 3], label=label)
+            record_curve(fig, np.asarray(x), np.asarray(y), xlabel, f"{label}, {ylabel}")
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
         ax.set_xlim(0, 1.02)
         ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
-        ax.legend(loc="upper left")
+        figure_legend(fig, [ax], min_entries=1)
     return fig
 
 
@@ -298,13 +610,14 @@ def servo_characteristic(opening_pu, speed_pu_per_s, opening_rate_pu_per_s: floa
         Whether the curve is the plan's table (points marked) or the linear default.
     """
     with house_style():
-        fig = new_figure(2.6, 4.6)
+        fig = new_figure(2.5, 4.6, right=0.62)
         ax = fig.subplots()
         o = np.asarray(opening_pu, dtype=float)
         s = np.clip(np.asarray(speed_pu_per_s, dtype=float), -closing_rate_pu_per_s,
                     opening_rate_pu_per_s)
         ax.plot(o, s, "-o" if tabulated else "-", color=COLORS["test"],
                 label="valve curve" + ("" if tabulated else " (linear)"))
+        record_curve(fig, o, s, "Distributing valve opening [pu]", "Servomotor speed [pu/s]")
         ax.axhline(opening_rate_pu_per_s, color=COLORS["mark"], ls="--", lw=0.7,
                    label=f"opening rate {opening_rate_pu_per_s:g} pu/s")
         ax.axhline(-closing_rate_pu_per_s, color=COLORS["classical"], ls="--", lw=0.7,
@@ -313,5 +626,14 @@ def servo_characteristic(opening_pu, speed_pu_per_s, opening_rate_pu_per_s: floa
         ax.axvline(0, color="black", lw=0.4)
         ax.set_xlabel("Distributing valve opening [pu]")
         ax.set_ylabel("Servomotor speed [pu/s]")
-        ax.legend(loc="upper left")
+        sec = ax.secondary_yaxis("right", functions=(lambda v: 100 * v, lambda v: v / 100))
+        sec.set_ylabel("[% stroke/s]")
+        sec.tick_params(labelsize=6.5, colors="#555555")
+        figure_legend(fig, [ax], min_entries=1)
     return fig
+
+
+__all__ = ["Axis", "BodeCurve", "Overlay", "Residual", "Series", "TEXT_WIDTH_IN",
+           "MODEL_COLORS", "bode", "characteristic", "figure_legend", "initial_level",
+           "overlay_plot", "power_with_water_hammer", "residuals", "servo_characteristic",
+           "stacked_time_plot", "thin", "time_plot"]

@@ -52,6 +52,9 @@ class ReportOutput:
         Wall time of the render [s].
     warnings : list of str
         What the run folder's checks found (a file edited after the run, stale reports).
+    figures_folder : Path or None
+        The folder of the report's figures (each as SVG, PNG and the CSV of its curves):
+        ``figures/`` beside ``report.pdf``, ``<stem>-figures/`` beside another PDF.
     """
 
     pdf: Path
@@ -61,10 +64,16 @@ class ReportOutput:
     figures: int
     seconds: float = 0.0
     warnings: list = field(default_factory=list)
+    figures_folder: Path | None = None
 
 
 def default_templates_dir() -> Path:
-    """The default templates (package data ``campaign.templates``)."""
+    """The default templates: the source tree's ``templates/`` beside the package when there
+    is one (a checkout, or a second worktree of an editable install, renders its own), else
+    the package data ``campaign.templates``."""
+    source = Path(__file__).resolve().parents[2] / "templates"
+    if (source / "report.html.j2").is_file():
+        return source
     try:
         from importlib import resources
 
@@ -208,10 +217,47 @@ def headings(html: str) -> list[dict]:
     return p.out
 
 
+def numbered_tables(html: str) -> list[dict]:
+    """The numbered tables of a rendered document (``table.numbered`` with an id), as
+    ``{'id', 'caption'}`` in order: the list of tables."""
+    from html.parser import HTMLParser
+
+    class Collect(HTMLParser):
+        def __init__(self):
+            super().__init__(convert_charrefs=True)
+            self.out, self.cur, self.in_caption = [], None, False
+
+        def handle_starttag(self, tag, attrs):
+            a = dict(attrs)
+            if tag == "table" and "numbered" in (a.get("class") or "").split() and a.get("id"):
+                self.cur = {"id": a["id"], "caption": ""}
+                self.out.append(self.cur)
+            elif tag == "caption" and self.cur is not None:
+                self.in_caption = True
+
+        def handle_endtag(self, tag):
+            if tag == "caption" and self.in_caption:
+                self.in_caption = False
+                self.cur["caption"] = " ".join(self.cur["caption"].split())
+                self.cur = None
+            elif tag == "table":
+                self.cur = None
+
+        def handle_data(self, data):
+            if self.in_caption and self.cur is not None:
+                self.cur["caption"] += data
+
+    p = Collect()
+    p.feed(html)
+    return p.out
+
+
 def render_with_contents(env, name: str, context: dict) -> str:
-    """Render twice: the second time with ``toc``, the headings the first render made."""
-    first = render_template(env, name, {**context, "toc": []})
-    return render_template(env, name, {**context, "toc": headings(first)})
+    """Render twice: the second time with ``toc``, the headings the first render made, and
+    ``tables``, its numbered tables (the list of tables)."""
+    first = render_template(env, name, {**context, "toc": [], "tables": []})
+    return render_template(env, name, {**context, "toc": headings(first),
+                                       "tables": numbered_tables(first)})
 
 
 # ------------------------------------------------------------------- the URL fetcher
@@ -304,13 +350,14 @@ def write_pdf(html: str, base_dir: Path, out_pdf: Path, css: list[tuple[str, str
 
 def make_figures(jobs, folder: Path, progress: Progress | None = None,
                  workers: int | None = None):
-    """Make every figure and save it as ``fig-NN.svg`` in ``folder``.
+    """Make every figure once and save it in ``folder`` as ``figure-NN-<id>.svg`` (what the
+    PDF shows), ``.png`` and ``.csv`` (the curves it plots, with their units).
 
     With more than one CPU the figures are made by forked worker processes (they inherit
     the data; nothing is pickled but the job's index). ``progress`` is told the stage
     ``"Figures"``, one call per figure made (see :mod:`campaign.progress`).
     """
-    from .style import save_svg
+    from .style import save_figure
 
     progress = progress or no_progress
     folder.mkdir(parents=True, exist_ok=True)
@@ -323,23 +370,32 @@ def make_figures(jobs, folder: Path, progress: Progress | None = None,
         _make_parallel(jobs, folder, progress, workers)
         return
     for i, job in enumerate(jobs, start=1):
-        save_svg(job.make(), folder / f"fig-{i:02d}.svg")
+        save_figure(job.make(), folder / f"{_stem(job, i)}.svg")
         progress("Figures", i, total, job.caption)
 
 
+def _stem(job, i: int) -> str:
+    """A figure's file name without suffix: ``figure-NN-<id>`` (NN its number)."""
+    stem = getattr(job, "stem", None)
+    if stem and getattr(job, "number", 0) == i:
+        return stem
+    return f"figure-{i:02d}"
+
+
 def assign_files(jobs, folder: Path) -> None:
-    """Name each figure's file (``<folder name>/fig-NN.svg``, relative to the base URL)."""
+    """Name each figure's file (``<folder name>/figure-NN-<id>.svg``, relative to the base
+    URL)."""
     for i, job in enumerate(jobs, start=1):
-        job.file = f"{folder.name}/fig-{i:02d}.svg"
+        job.file = f"{folder.name}/{_stem(job, i)}.svg"
 
 
 _JOBS: list = []
 
 
 def _make_one(i: int, path: str) -> int:
-    from .style import save_svg
+    from .style import save_figure
 
-    save_svg(_JOBS[i].make(), path)
+    save_figure(_JOBS[i].make(), path)
     return i
 
 
@@ -352,7 +408,7 @@ def _make_parallel(jobs, folder, progress, workers):
     done = 0
     try:
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
-            futures = [pool.submit(_make_one, i, str(folder / f"fig-{i + 1:02d}.svg"))
+            futures = [pool.submit(_make_one, i, str(folder / f"{_stem(jobs[i], i + 1)}.svg"))
                        for i in range(len(jobs))]
             for fut in as_completed(futures):
                 i = fut.result()
@@ -398,7 +454,14 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     RunError
         A missing or invalid run folder.
     """
-    from ..run_folder import guard_read, open_run, record_report, stale_reports
+    from ..run_folder import (
+        figures_folder,
+        guard_read,
+        open_run,
+        publish_figures,
+        record_report,
+        stale_reports,
+    )
     from .context import build_context
     from .discussion import ensure_discussion, parse_discussion
 
@@ -412,8 +475,9 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
     out_pdf = Path(out_pdf) if out_pdf is not None else run.folder / "report.pdf"
     html_out = out_pdf.with_suffix(".html")
     assets_out = out_pdf.parent / f"{out_pdf.stem}_files"
+    figures_out = figures_folder(out_pdf)
     _check_targets(run, out_pdf, html_out if keep_html else None,
-                   assets_out if keep_html else None, force)
+                   assets_out if keep_html else None, force, figures_out)
     plan = run.plan
     tests = [plan.test(n) for n in run.test_numbers]
     with guard_read(run, "the report"):
@@ -438,6 +502,8 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
                 make_figures(jobs, assets, progress)
             fetcher = LocalFetcher([run.folder, assets, *dirs])
             pages = write_pdf(html, base, out_pdf, css, None, fetcher, progress)
+            figure_files = publish_figures(assets, figures_out,
+                                           f"figures of {out_pdf.name}, made by campaign")
             html_path = None
             if keep_html:  # beside the PDF, with its figures (the tool's own folder, marked)
                 from ..run_folder import ASSETS_MARK
@@ -454,12 +520,13 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
         if stub_written:
             disc_path.unlink(missing_ok=True)
         raise
-    record_report(run.folder, out_pdf, html_path)
+    record_report(run.folder, out_pdf, html_path, figures_out, figure_files)
     return ReportOutput(out_pdf, html_path, disc_path, pages, len(jobs),
-                        time.perf_counter() - t0, list(warnings))
+                        time.perf_counter() - t0, list(warnings), figures_out)
 
 
-def _check_targets(run, pdf: Path, html: Path | None, assets: Path | None, force: bool) -> None:
+def _check_targets(run, pdf: Path, html: Path | None, assets: Path | None, force: bool,
+                   figures: Path | None = None) -> None:
     """The report may replace only what the tool wrote itself (or anything, with force)."""
     from ..run_folder import own_assets, own_file
 
@@ -475,9 +542,10 @@ def _check_targets(run, pdf: Path, html: Path | None, assets: Path | None, force
         if path is not None and path.exists() and not own_file(run, path):
             raise ReportError(f"{path}: exists and is not a report this run made (or it was "
                               "changed since); not replaced: choose another --out, or --force")
-    if assets is not None and assets.exists() and not own_assets(assets):
-        raise ReportError(f"{assets}: exists and is not a figure folder this tool made; not "
-                          "replaced: choose another --out, or --force")
+    for folder in (assets, figures):
+        if folder is not None and folder.exists() and not own_assets(folder):
+            raise ReportError(f"{folder}: exists and is not a figure folder this tool made; "
+                              "not replaced: choose another --out, or --force")
 
 
 def _with_styles(html: str, css: list[tuple[str, str]]) -> str:

@@ -1,8 +1,12 @@
-"""The house style of every figure of the reports: one rcParams context, one colour cycle.
+"""The house style of every figure of the reports: one rcParams context, one palette.
 
 Figures are :class:`matplotlib.figure.Figure` objects made without pyplot (no screen, no
-global state), saved as SVG with their text kept as text, and laid out by the templates at
-the text width.
+global state), saved as SVG with their text kept as text (laid out by the templates at the
+text width), as PNG, and as the CSV of the curves they plot (:func:`save_figure`).
+
+Colours: each signal has one colour in every figure (:data:`SIGNAL_COLORS`), and each
+model its own (:data:`MODEL_COLORS`), which no signal uses: a model's curve beside a
+record is told from it by colour and dash alike.
 """
 
 from __future__ import annotations
@@ -30,6 +34,41 @@ COLORS = {
     "grey": "#b8b8b8",       # points the analysis does not trust (low coherence)
 }
 
+SIGNAL_COLORS = {
+    "freq_dev": "#1f5fa8",   # blue
+    "pid_out": "#e07b00",    # orange
+    "gate": "#2a9d3f",       # green
+    "TU_pelec": "#c0262d",   # red
+    "TU_pmec": "#8c564b",    # brown
+    "Sim_pmec": "#7b4fb0",   # purple
+    "Sim_pelec": "#5f6b75",  # slate (the island's load)
+    "pmec": "#a6761d",       # ochre
+    "head": "#138d90",       # teal
+    "flow": "#4d6d9a",       # steel blue
+    "pss_dv": "#b8860b",     # dark gold
+}
+"""One colour per signal, in every figure of the report (by the bench names of
+:mod:`campaign.signals`)."""
+
+MODEL_COLORS = {
+    "plan": "#111111",       # the plan's model: black, dashed
+    "extended": "#d1007a",   # the extended model: magenta, dash-dot
+    "classical": "#8a8a8a",  # the classical model: grey, dotted
+}
+"""One colour per model; no signal uses them."""
+
+MODEL_DASHES = {"plan": "--", "extended": "-.", "classical": ":"}
+"""One dash per model."""
+
+RAW_ALPHA = 0.3
+"""Opacity of a raw record drawn light behind its filtered trace."""
+
+
+def signal_color(name: str) -> str:
+    """The colour of a signal (its bench name); grey for a name the table does not know."""
+    return SIGNAL_COLORS.get(name, COLORS["load"])
+
+
 HOUSE_STYLE = {
     "font.family": "DejaVu Sans",
     "font.size": 8.0,
@@ -50,7 +89,13 @@ HOUSE_STYLE = {
                                      ("test", "second", "model", "classical", "load", "mark")]),
     "axes.formatter.useoffset": False,
     "axes.formatter.limits": (-4, 5),
-    "legend.frameon": False,
+    "legend.frameon": True,
+    "legend.framealpha": 1.0,
+    "legend.facecolor": "white",
+    "legend.edgecolor": "#cccccc",
+    "legend.fancybox": False,
+    "legend.borderaxespad": 0.0,
+    "legend.columnspacing": 1.4,
     "legend.handlelength": 1.8,
     "figure.dpi": 100,
     "figure.constrained_layout.use": False,  # fixed margins: twice as fast to draw
@@ -93,3 +138,94 @@ def save_svg(figure: Figure, path: str | Path) -> Path:
     with house_style():
         figure.savefig(path, format="svg", metadata={"Date": None})
     return path
+
+
+PNG_DPI = 150
+"""Resolution of the PNG copies [dots per inch]: a 16 cm wide figure is 945 pixels."""
+
+
+def save_png(figure: Figure, path: str | Path) -> Path:
+    """Write a figure as PNG at :data:`PNG_DPI`, on white (to paste in a document)."""
+    path = Path(path)
+    with house_style():
+        figure.savefig(path, format="png", dpi=PNG_DPI, facecolor="white",
+                       metadata={"Software": None})
+    return path
+
+
+# ------------------------------------------------------------------- the curves drawn
+
+def record_curve(figure: Figure, x, y, x_label: str, y_label: str) -> None:
+    """Remember a curve drawn on ``figure`` for its CSV (:func:`write_curves_csv`).
+
+    ``x_label`` and ``y_label`` name the columns with their units (``"Time [s]"``,
+    ``"Test, gate stroke [%]"``); curves that share the same abscissa array share its column.
+    """
+    curves = figure.__dict__.setdefault("campaign_curves", [])
+    curves.append((x_label, y_label, x, y))
+
+
+def curves_table(figure: Figure) -> tuple[list[str], list[list]]:
+    """The CSV of a figure as (header, columns): each abscissa once, followed by the curves
+    drawn on it, in the order drawn; a diagram's texts when it has no curves."""
+    import numpy as np
+
+    curves = figure.__dict__.get("campaign_curves") or []
+    if not curves:  # a block diagram: its texts
+        texts = [t.get_text() for ax in figure.axes for t in ax.texts]
+        return ["Text of the diagram"], [[" ".join(t.split()) for t in texts if t.strip()]]
+    groups: list[tuple[str, object, list]] = []  # (x label, x, [(y label, y)])
+    for x_label, y_label, x, y in curves:
+        for g in groups:
+            if g[0] == x_label and (g[1] is x or (np.shape(g[1]) == np.shape(x)
+                                                 and np.array_equal(g[1], x))):
+                g[2].append((y_label, y))
+                break
+        else:
+            groups.append((x_label, x, [(y_label, y)]))
+    header, columns, seen = [], [], {}
+    for x_label, x, ys in groups:
+        for label, values in [(x_label, x), *ys]:
+            k = seen.get(label, 0)
+            seen[label] = k + 1
+            header.append(label if k == 0 else f"{label} ({k + 1})")
+            columns.append(np.asarray(values, dtype=float))
+    return header, columns
+
+
+def write_curves_csv(figure: Figure, path: str | Path) -> Path:
+    """Write the curves a figure plots as CSV: one column per abscissa and per curve, with
+    their units in the header; shorter columns end blank. Numbers with 7 significant
+    figures (no float noise)."""
+    import csv
+
+    path = Path(path)
+    header, columns = curves_table(figure)
+    rows = max((len(c) for c in columns), default=0)
+    text_cols = []
+    for c in columns:
+        if len(c) and isinstance(c[0], str):
+            text_cols.append(list(c) + [""] * (rows - len(c)))
+        else:
+            cells = [_number(v) for v in c]
+            text_cols.append(cells + [""] * (rows - len(cells)))
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(zip(*text_cols, strict=True))
+    return path
+
+
+def _number(v: float) -> str:
+    if v != v:
+        return ""
+    text = f"{v:.7g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def save_figure(figure: Figure, svg_path: str | Path) -> list[Path]:
+    """Write a figure as SVG at ``svg_path``, and beside it as PNG and as the CSV of its
+    curves (same name, ``.png`` and ``.csv``); returns the three paths."""
+    svg_path = Path(svg_path)
+    return [save_svg(figure, svg_path), save_png(figure, svg_path.with_suffix(".png")),
+            write_curves_csv(figure, svg_path.with_suffix(".csv"))]

@@ -14,6 +14,8 @@ A run folder is what ``campaign run`` made, and what ``validate`` and ``report``
     validation/<N>.csv     its overlays (validation-<k>/ for the earlier ones)
     discussion.md          the engineer's discussion (``campaign report``)
     report.pdf             ``campaign report``
+    figures/               its figures: figure-NN-<id>.svg, .png and .csv (the curves
+                           drawn, with their units), replaced whole with the report
 
 A folder received from someone else is read without trusting it: every path it names must
 stay inside it, every file whose checksum the manifest holds is checked (a difference is a
@@ -51,9 +53,12 @@ from .history import keep_earlier_validation, update_manifest
 from .reading import RunFolder, Trace, guard_read, open_run, read_trace
 from .reports import (
     ASSETS_MARK,
+    FIGURE_SUFFIXES,
+    figures_folder,
     mark_stale_reports,
     own_assets,
     own_file,
+    publish_figures,
     record_report,
     report_inputs,
     stale_reports,
@@ -88,8 +93,11 @@ __all__ = [
     "report_inputs",
     "stale_reports",
     "mark_stale_reports",
+    "publish_figures",
     "own_file",
     "ASSETS_MARK",
+    "FIGURE_SUFFIXES",
+    "figures_folder",
     "own_assets",
     "record_report",
 ]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import shutil
 from pathlib import Path
 
 from .files import PLAN_COPY, RESULTS, VALIDATION, now_iso, sha256_file
@@ -72,21 +74,68 @@ ASSETS_MARK = ".campaign-figures"
 """A file in a kept report's figure folder: the tool made that folder and may replace it."""
 
 
+FIGURE_SUFFIXES = (".svg", ".png", ".csv")
+"""What a figure folder holds: each figure as SVG and PNG, and the CSV of its curves."""
+
+
 def own_assets(path: Path) -> bool:
     """Whether a figure folder is one the tool made (its mark, and only figures in it)."""
     if not (path / ASSETS_MARK).is_file():
         return False
-    return all(p.name == ASSETS_MARK or (p.is_file() and p.suffix in (".svg", ".png"))
+    return all(p.name == ASSETS_MARK or (p.is_file() and p.suffix in FIGURE_SUFFIXES)
                for p in path.iterdir())
 
 
-def record_report(folder: Path, pdf: Path, html: Path | None) -> None:
-    """Record a report just written in the manifest (what it was made from, its checksum)."""
+def figures_folder(pdf: Path) -> Path:
+    """The folder of a report's figures, beside its PDF: ``figures/`` for ``report.pdf``,
+    ``<stem>-figures/`` for another name (two reports of a run keep their own)."""
+    pdf = Path(pdf)
+    return pdf.parent / ("figures" if pdf.stem == "report" else f"{pdf.stem}-figures")
+
+
+def publish_figures(made: Path, dest: Path, mark: str) -> list[str]:
+    """Put the figures made in ``made`` (their SVG, PNG and CSV) in ``dest`` whole: copied
+    beside it first, then swapped in, so that ``dest`` is either the earlier report's
+    figures or this one's, never a mix or half of them. Returns the files' names.
+
+    Raises
+    ------
+    OSError
+        When the copy or the swap fails (the earlier figures are then left as they were).
+    """
+    names = sorted(p.name for p in made.iterdir() if p.is_file() and p.suffix in FIGURE_SUFFIXES)
+    tmp = dest.with_name(f".{dest.name}.{os.getpid()}.tmp")
+    old = dest.with_name(f".{dest.name}.{os.getpid()}.old")
+    try:
+        if tmp.exists():
+            shutil.rmtree(tmp)
+        tmp.mkdir()
+        for name in names:
+            shutil.copyfile(made / name, tmp / name)
+        (tmp / ASSETS_MARK).write_text(mark + "\n")
+        if dest.exists():
+            os.replace(dest, old)
+        os.replace(tmp, dest)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if old.exists() and not dest.exists():
+            os.replace(old, dest)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+    return names
+
+
+def record_report(folder: Path, pdf: Path, html: Path | None, figures: Path | None = None,
+                  figure_files: list[str] | None = None) -> None:
+    """Record a report just written in the manifest (what it was made from, its checksum,
+    the folder of its figures and their files)."""
     entry = {
         "pdf": _report_key(folder, pdf),
         "pdf_sha256": sha256_file(pdf),
         "html": None if html is None else _report_key(folder, html),
         "html_sha256": None if html is None else sha256_file(html),
+        "figures": None if figures is None else _report_key(folder, figures),
+        "figure_files": list(figure_files or []),
         "created": now_iso(),
         "made_from": report_inputs(folder),
         "stale": False,

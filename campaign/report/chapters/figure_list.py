@@ -16,11 +16,64 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...signals import BY_NAME
 from .. import diagrams
 from .. import figures as F
-from ..figures import BodeCurve, Series
+from ..figures import Axis, BodeCurve, Overlay, Series
+from ..style import signal_color
 
-__all__ = ["BodeCurve", "FigureJob", "FigureList", "Series", "series"]
+__all__ = ["Axis", "BodeCurve", "FigureJob", "FigureList", "Overlay", "Series", "axis_of",
+           "series", "signal_series"]
+
+QUANTITY = {"frequency": "Frequency deviation", "stroke": "Stroke", "power": "Power",
+            "head": "Head", "flow": "Flow", "voltage": "Voltage deviation"}
+"""The quantity on a figure's axis, by the signal's per-unit base."""
+UNIT_TEXT = {"% stroke": "%", "m3/s": "m³/s"}
+
+
+def axis_of(signal: str, unit, values_pu=None, change: bool = False,
+            quantity: str | None = None) -> Axis:
+    """The axis of a signal in its engineering unit, for a plan's ``unit`` section: MW for
+    the powers (pu of the rated turbine power on the right), Hz or, for deviations below
+    0.5 Hz, mHz for the frequency (pu of the rated frequency on the right), % for the
+    stroke, m for the head.
+
+    Parameters
+    ----------
+    signal : str
+        Its bench name (:data:`campaign.signals.TABLE`).
+    unit : campaign.plan.Unit
+        The plan's ``unit`` section (the bases).
+    values_pu : array_like, optional
+        What the axis will show [pu] (chooses mHz or Hz).
+    change : bool
+        The axis of the changes from the initial level ("Stroke change [%]").
+    quantity : str, optional
+        The quantity's words instead of the base's ("Gate stroke").
+    """
+    sig = BY_NAME[signal]
+    words = quantity or QUANTITY.get(sig.base, sig.words)
+    if change:
+        words = f"{words} change"
+    per_pu = sig.per_pu(unit)
+    eng = UNIT_TEXT.get(sig.unit, sig.unit)
+    pu_label = None
+    if sig.base == "frequency":
+        hz = per_pu
+        big = values_pu is not None and np.size(values_pu) and \
+            float(np.nanmax(np.abs(values_pu))) * hz >= 0.5
+        per_pu, eng = (hz, "Hz") if big else (1000.0 * hz, "mHz")
+        pu_label = f"[pu of {hz:g} Hz]"
+    elif sig.base in ("power", "head", "flow"):
+        pu_label = f"[pu of {per_pu:g} {eng}]"
+    if sig.unit == "pu":
+        return Axis(f"{words} [pu]")
+    return Axis(f"{words} [{eng}]", per_pu, pu_label)
+
+
+def signal_series(name: str, label: str, t, y, style="-", width=None) -> Series:
+    """A signal's curve in its colour (:data:`campaign.report.style.SIGNAL_COLORS`)."""
+    return Series(label, np.asarray(t), np.asarray(y), signal_color(name), style, width, name)
 
 
 @dataclass
@@ -32,10 +85,17 @@ class FigureJob:
     make: Callable
     file: str = ""
     size: str = "wide"  # 'wide' (text width) or 'narrow' (characteristics)
+    number: int = 0  # its number in the table of illustrations (1, 2...)
 
     @property
     def src(self) -> str:
         return self.file
+
+    @property
+    def stem(self) -> str:
+        """The name of its files: ``figure-NN-<id without fig->``."""
+        name = self.id[4:] if self.id.startswith("fig-") else self.id
+        return f"figure-{self.number:02d}-{name}"
 
     @property
     def short(self) -> str:
@@ -63,7 +123,8 @@ class FigureList:
 
     def _add(self, fid: str, caption: str, draw: Callable, args, kwargs,
              size: str = "wide") -> FigureJob:
-        job = FigureJob(fid, caption, functools.partial(draw, *args, **kwargs), size=size)
+        job = FigureJob(fid, caption, functools.partial(draw, *args, **kwargs), size=size,
+                        number=len(self.jobs) + 1)
         self.jobs.append(job)
         return job
 
@@ -79,6 +140,10 @@ class FigureList:
     def stacked_time_plot(self, fid, caption, *args, **kwargs) -> FigureJob:
         """See :func:`campaign.report.figures.stacked_time_plot`."""
         return self._add(fid, caption, F.stacked_time_plot, args, kwargs)
+
+    def overlay_plot(self, fid, caption, *args, **kwargs) -> FigureJob:
+        """See :func:`campaign.report.figures.overlay_plot`."""
+        return self._add(fid, caption, F.overlay_plot, args, kwargs)
 
     def bode(self, fid, caption, *args, **kwargs) -> FigureJob:
         """See :func:`campaign.report.figures.bode`."""
@@ -105,3 +170,7 @@ class FigureList:
     def servo_diagram(self, fid, caption, *args, **kwargs) -> FigureJob:
         """See :func:`campaign.report.diagrams.servo_diagram`."""
         return self._add(fid, caption, diagrams.servo_diagram, args, kwargs)
+
+    def pss_diagram(self, fid, caption, *args, **kwargs) -> FigureJob:
+        """See :func:`campaign.report.diagrams.pss_diagram`."""
+        return self._add(fid, caption, diagrams.pss_diagram, args, kwargs)

@@ -1,6 +1,6 @@
 """The speed governor model chapter: the governor's and the servomotor's settings and block
-diagrams (Figures 5 and 6), the servomotor characteristic (Figure 7) and the PSS emulator's
-settings (Table 2).
+diagrams (Figures 5 and 6), the servomotor characteristic (Figure 7), the PSS emulator's
+settings (Table 2) and its block diagram with the excitation system (Figure 21).
 """
 
 from __future__ import annotations
@@ -102,7 +102,8 @@ def governor_chapter(plan) -> dict:
 
 def governor_figures(figures: FigureList, plan) -> dict:
     """Add Figures 5-7 to ``figures``: the governor's and the servomotor's block diagrams
-    and the servomotor characteristic."""
+    and the servomotor characteristic; and Figure 21, the PSS and the excitation system,
+    when the plan has a ``pss`` section."""
     gov, servo = plan.governor, plan.servo
     figs = {}
     figs["governor"] = figures.governor_diagram(
@@ -128,4 +129,13 @@ def governor_figures(figures: FigureList, plan) -> dict:
     figs["servo_curve"] = figures.servo_characteristic(
         "fig-servo-curve", "Gate servomotor characteristic curve",
         opening, speed, servo.opening_rate_pu_per_s, servo.closing_rate_pu_per_s, vc is not None)
+    pss = plan.pss
+    if pss is not None:
+        figs["pss"] = figures.pss_diagram(
+            "fig-pss-diagram", "PSS and excitation system model in the closed loop "
+            "(islanded mode) tests",
+            [(b.name, b.washout_s, b.gain_pu, [(ll.lead_s, ll.lag_s) for ll in b.lead_lags])
+             for b in pss.bands],
+            pss.output_limit_pu, pss.exciter_gain_pu, pss.voltage_transducer_s,
+            pss.load_voltage_coefficient_np)
     return figs

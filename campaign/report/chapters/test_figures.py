@@ -18,6 +18,13 @@ load step with PSS                 the above, and the simulated electric power a
 =================================  ==========================================================
 
 A figure is left out when the run has none of its signals (a bench run records only some).
+Every axis is in engineering units (MW, mHz or Hz, % stroke) with per unit on the right;
+each signal has its colour (:data:`campaign.report.style.SIGNAL_COLORS`) in every figure.
+Zoom panels show where a verdict is made: the PID's jump and the gate's first opening of a
+frequency step, the water hammer of a load step. A closed loop test is drawn against its
+models with the residuals (test − model) beneath, the gate as its change from the initial
+stroke (an initial-stroke offset of the classical model would hide the dynamics), and a
+bench record filtered as the methodology filters it, the raw record light behind.
 The model's curves of Figures 18-20 are :mod:`.model_curves`': the validation's replays of
 the test where the run folder has them, simulations otherwise.
 """
@@ -27,11 +34,16 @@ from __future__ import annotations
 import numpy as np
 
 from ...procedures import drive, figure_kinds
-from ..style import COLORS
-from .figure_list import BodeCurve, FigureJob, FigureList
-from .figure_list import series as _s
+from ..figures import Overlay, Series
+from ..style import MODEL_COLORS, MODEL_DASHES, signal_color
+from .figure_list import BodeCurve, FigureJob, FigureList, axis_of, signal_series
 from .model_curves import estimated_mechanical_power
-from .words import FREQ_LABEL, POWER_LABEL, STROKE_LABEL
+
+PID_ZOOM_S = 3.0
+"""Length of the zoom on a frequency step's PID jump and first gate opening [s]."""
+HAMMER_ZOOM_S = 8.0
+"""Length of the zoom on a load step's water hammer [s]."""
+STROKE_WORDS = {"pid_out": "PID output", "gate": "gate stroke"}
 
 
 def driver(test) -> str:
@@ -65,6 +77,21 @@ def figure_window(test, res, t_end) -> tuple[float, float]:
     return (max(0.0, start - 5.0), start + span)
 
 
+def zoom_of(test, t_end: float) -> tuple[float, float, str] | None:
+    """The zoom panel of a test's figures, where its verdicts are made: the PID's jump and
+    the gate's first opening of a frequency step, the water hammer of a load step; None for
+    the other kinds. (from [s], to [s], title)."""
+    start = test.start_s
+    kind = test.disturbance.kind
+    if kind == "frequency_step":
+        return (start - 0.5, min(t_end, start + PID_ZOOM_S),
+                f"PID jump and gate opening, first {PID_ZOOM_S:g} s")
+    if kind == "load_step":
+        return (start - 1.0, min(t_end, start + HAMMER_ZOOM_S),
+                f"Water hammer, first {HAMMER_ZOOM_S:g} s")
+    return None
+
+
 def near_limits(freq_dev, island) -> bool:
     """Whether the frequency came within half of its limits (then the limits are drawn)."""
     f = np.asarray(freq_dev)
@@ -82,8 +109,13 @@ def pss_counterpart(plan, test, numbers):
     return None
 
 
+def _stroke_series(t, s, names):
+    return [signal_series(k, STROKE_WORDS[k][0].upper() + STROKE_WORDS[k][1:], t, s[k])
+            for k in names]
+
+
 def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
-                 curves) -> list[FigureJob]:
+                    curves) -> list[FigureJob]:
     """Add a test's figures to ``figures``; returns them, in order.
 
     ``res`` is the test's :class:`~campaign.analysis.records.TestResult`; ``curves`` (a
@@ -91,17 +123,22 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
     compared with.
     """
     plan = run.plan
+    u = plan.unit
     t = trace.time_s
     s = trace.signals
     n = test.number
     start = test.start_s
-    win = figure_window(test, res, float(t[-1]))
+    t_end = float(t[-1])
+    win = figure_window(test, res, t_end)
+    zoom = zoom_of(test, t_end)
     out = []
     this = "Test" if run.source != "sim" else "Simulation"
 
     def have(*names):
         return [x for x in names if x in s]
 
+    stroke_axis = axis_of("gate", u)
+    power_axis = axis_of("TU_pelec", u)
     for name in test_figure_kinds(test):
         job = None
         if name == "injected" and have("freq_dev"):
@@ -109,57 +146,58 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                     "sinus": "Frequency deviation (sinus)"}.get(test.disturbance.kind,
                                                                "Injected frequency deviation")
             job = figures.time_plot(f"fig-t{n}-injected", f"Test #{n}. {what}",
-                                    [_s("freq_dev", t, s["freq_dev"])], FREQ_LABEL,
+                                    [signal_series("freq_dev", "Frequency deviation", t,
+                                                   s["freq_dev"])],
+                                    axis_of("freq_dev", u, s["freq_dev"]),
                                     start_s=start, window=win)
         elif name == "pid_gate" and have("pid_out", "gate"):
-            series = [_s(k if k != "pid_out" else "PID output", t, s[k],
-                         COLORS["test" if k == "pid_out" else "second"])
-                      for k in have("pid_out", "gate")]
             job = figures.time_plot(f"fig-t{n}-pid-gate",
                                     f"Test #{n}. PID output and gate servomotor stroke",
-                                    series, STROKE_LABEL, start_s=start, window=win)
+                                    _stroke_series(t, s, have("pid_out", "gate")),
+                                    stroke_axis, start_s=start, window=win, zoom=zoom)
         elif name == "power" and have("TU_pelec", "TU_pmec", "pmec"):
             keys = have("TU_pelec", "TU_pmec") or have("pmec")
-            series = [_s(k, t, s[k]) for k in keys]
+            series = [signal_series(k, k, t, s[k]) for k in keys]
             wh = (res.figures.water_hammer or {}).get(keys[0])
             job = figures.power_with_water_hammer(
                 f"fig-t{n}-power", f"Test #{n}. Power; the water hammer marked",
-                series, start, wh.model_dump() if wh is not None else None, window=win)
+                series, start, wh.model_dump() if wh is not None else None, window=win,
+                ylabel=power_axis)
         elif name == "gate_power" and have("gate") and have("TU_pelec", "TU_pmec", "pmec"):
             pk = have("TU_pelec", "TU_pmec", "pmec")[0]
-            gate_series = [_s(k if k != "pid_out" else "PID output", t, s[k])
-                           for k in have("pid_out", "gate")]
             marks = []
             gdt = res.figures.of("step", "gate", "dead_time_s")
             if gdt is not None:
-                marks.append((start + gdt, "gate moves"))
+                marks.append((start + gdt, f"gate moves ({start + gdt:.2f} s)"))
             delay = res.figures.power_delay_after_gate_s
             if delay is not None and gdt is not None:
                 marks.append((start + gdt + delay, f"power follows (+{delay:.2f} s)"))
             job = figures.stacked_time_plot(
                 f"fig-t{n}-gate-power",
                 f"Test #{n}. Gate servomotor stroke and power: the delay between them",
-                [(gate_series, STROKE_LABEL), ([_s(pk, t, s[pk])], POWER_LABEL)],
+                [(_stroke_series(t, s, have("pid_out", "gate")), stroke_axis),
+                 ([signal_series(pk, pk, t, s[pk])], power_axis)],
                 start_s=start, window=win, marks=marks)
         elif name == "bode" and res.figures.sweep:
             job = _bode(figures, n, res.figures)
         elif name == "power_estimate" and have("gate") and have("TU_pelec"):
-            job = _power_estimate(figures, plan, test, trace, win)
+            job = _power_estimate(figures, plan, test, trace, win, zoom)
         elif name == "freq" and have("freq_dev"):
             isl = plan.island
             job = figures.time_plot(
                 f"fig-t{n}-freq", f"Test #{n}. Frequency deviation of the island",
-                [_s("freq_dev", t, s["freq_dev"])], FREQ_LABEL, start_s=start, window=win,
+                [signal_series("freq_dev", "Frequency deviation", t, s["freq_dev"])],
+                axis_of("freq_dev", u, s["freq_dev"]), start_s=start, window=win,
                 hlines=[(isl.freq_dev_min_pu, "frequency deviation limits"),
                         (isl.freq_dev_max_pu, "")]
                 if near_limits(s["freq_dev"], isl) else ())
         elif name == "gate" and have("gate"):
             job = figures.time_plot(
                 f"fig-t{n}-gate", f"Test #{n}. Gate servomotor stroke",
-                [_s(k if k != "pid_out" else "PID output", t, s[k])
-                 for k in have("gate", "pid_out")], STROKE_LABEL, start_s=start, window=win)
+                _stroke_series(t, s, have("gate", "pid_out")), stroke_axis, start_s=start,
+                window=win)
         elif name.startswith("overlay_"):
-            job = _overlay(figures, name, test, trace, this, curves, win)
+            job = _overlay(figures, name, run, test, trace, this, curves, win, zoom)
         elif name in ("pss_power", "pss_freq"):
             job = _pss(figures, name, run, test, trace, numbers, win)
         if job is not None:
@@ -171,17 +209,16 @@ def _bode(figures, n, figs):
     """Gain and phase of the sweep (Figure 11), the resonance marked (``figs``: the test's
     :class:`~campaign.analysis.records.Figures`)."""
     curves = []
-    colors = {"pid_out": COLORS["test"], "gate": COLORS["second"],
-              "TU_pelec": COLORS["model"], "TU_pmec": COLORS["classical"]}
     for k in ("pid_out", "gate", "TU_pelec"):
         r = figs.sweep.get(k)
         if r is not None and r.f_hz:
-            curves.append(BodeCurve(k if k != "pid_out" else "PID output",
+            curves.append(BodeCurve(STROKE_WORDS.get(k, k).capitalize() if k != "TU_pelec"
+                                    else k,
                                     np.asarray(r.f_hz, dtype=float),
                                     np.asarray(r.gain, dtype=float),
                                     np.asarray(r.phase_deg, dtype=float),
                                     np.asarray(r.coherence, dtype=float),
-                                    colors[k]))
+                                    signal_color(k), signal=k))
     if not curves:
         return None
     return figures.bode(f"fig-t{n}-bode",
@@ -190,7 +227,7 @@ def _bode(figures, n, figs):
                         curves, figs.resonance_hz)
 
 
-def _power_estimate(figures, plan, test, trace, win):
+def _power_estimate(figures, plan, test, trace, win, zoom):
     """Measured electric power and mechanical power estimated from P(G) (Figures 14, 17);
     a sinus' both filtered as the analysis filters them."""
     n, start = test.number, test.start_s
@@ -213,63 +250,109 @@ def _power_estimate(figures, plan, test, trace, win):
                    "power estimated from the polynomial")
         labels = ("TU_pelec", "P(G) of the gate (Equation 10) + offset")
     return figures.time_plot(f"fig-t{n}-power-estimate", caption,
-                             [_s(labels[0], t, meas, COLORS["test"]),
-                              _s(labels[1], t, est, COLORS["second"], "--")],
-                             POWER_LABEL, start_s=start, window=win)
+                             [signal_series("TU_pelec", labels[0], t, meas),
+                              _estimate_series(labels[1], t, est)],
+                             axis_of("TU_pelec", plan.unit), start_s=start, window=win,
+                             zoom=zoom)
+
+
+def _estimate_series(label, t, est):
+    """The mechanical power estimated from the gate: the mechanical power's colour, dashed
+    (it is no signal of the record)."""
+    return Series(label, np.asarray(t), np.asarray(est), signal_color("pmec"), "--")
 
 
 OVERLAY_SIGNALS = {"overlay_freq": ("freq_dev",), "overlay_gate": ("gate",),
                    "overlay_power": ("Sim_pmec", "Sim_pelec")}
 OVERLAY_QUANTITY = {"overlay_freq": "Frequency deviation signals",
-                    "overlay_gate": "Gate servomotor signals",
+                    "overlay_gate": "Gate servomotor signals (change from the initial stroke)",
                     "overlay_power": "Mechanical power and load signals"}
-OVERLAY_LABEL = {"overlay_freq": FREQ_LABEL, "overlay_gate": STROKE_LABEL,
-                 "overlay_power": POWER_LABEL}
+MODELS = (("model", "plan", "Plan's model"), ("classical", "classical", "Classical model"))
+"""The models a closed loop test is drawn against: (key of ModelCurves, colour key, label)."""
 
 
-def _overlay(figures, name, test, trace, this, curves, win):
-    """A closed loop test and its simulations (Figures 18-20)."""
+def record_overlay(name, label, t, y, models, filter_of=None, residual=True) -> Overlay:
+    """A record against its models: filtered by ``filter_of`` (a function of the values)
+    when given, the raw record then light behind."""
+    if filter_of is None:
+        return Overlay(signal_series(name, label, t, y, width=1.3), models, None, residual)
+    raw = signal_series(name, f"{label}, raw", t, y)
+    filtered = signal_series(name, f"{label}, filtered", t, filter_of(y), width=1.3)
+    return Overlay(raw, models, filtered, residual)
+
+
+def model_series(key: str, label: str, t, y) -> Series:
+    """A model's curve in its colour and dash (:data:`campaign.report.style.MODEL_COLORS`)."""
+    return Series(label, np.asarray(t), np.asarray(y), MODEL_COLORS[key], MODEL_DASHES[key])
+
+
+def test_filter(test, fs_hz):
+    """The methodology's Butterworth view of a test's record (its plan's filter order and
+    cutoff), or None when the record's rate cannot carry the cutoff."""
+    from ...analysis.filters import butterworth_lowpass
+
+    order, cutoff = test.filter_order, test.filter_cutoff_hz
+    if not 0 < cutoff < fs_hz / 2:
+        return None
+    return lambda y: butterworth_lowpass(y, fs_hz, cutoff, order)
+
+
+def _overlay(figures, name, run, test, trace, this, curves, win, zoom):
+    """A closed loop test and its simulations (Figures 18-20), the residuals beneath."""
     n, t, s = test.number, trace.time_s, trace.signals
     sig = OVERLAY_SIGNALS[name]
     if not any(k in s for k in sig):
         return None
     sims = curves.closed_loop(test)
-    series = []
+    filt = test_filter(test, trace.fs_hz) if run.source != "sim" else None
+    overlays = []
     for k in sig:
         if k not in s:
             continue
-        what = {"Sim_pmec": "mechanical power", "Sim_pelec": "load"}.get(k, "")
-        suffix = f" {what}" if what else ""
-        dash = "-" if k != "Sim_pelec" else "-."
-        series.append(_s(f"{this}{suffix}", t, s[k], COLORS["test"], dash, 1.3))
-        for key, label in (("model", "Plan's model"), ("classical", "Classical model")):
-            if key in sims and k in sims[key].signals:
-                r = sims[key]
-                series.append(_s(f"{label}{suffix}", r.time_s, r.signals[k],
-                                 COLORS[key], "--" if k != "Sim_pelec" else ":"))
-    return figures.time_plot(f"fig-t{n}-{name.replace('_', '-')}",
-                             f"Test #{n}. Closed loop test and simulations. "
-                             f"{OVERLAY_QUANTITY[name]}",
-                             series, OVERLAY_LABEL[name], start_s=test.start_s, window=win)
+        if k == "Sim_pelec":  # the load: the disturbance, the same in every model
+            overlays.append(record_overlay(k, f"{this}, load", t, s[k], (), None, False))
+            continue
+        what = ", mechanical power" if k == "Sim_pmec" else ""
+        models = [model_series(color, f"{label}{what}", sims[key].time_s,
+                               sims[key].signals[k])
+                  for key, color, label in MODELS if key in sims and k in sims[key].signals]
+        overlays.append(record_overlay(k, f"{this}{what}", t, s[k], models, filt))
+    if name == "overlay_gate":
+        axis = axis_of("gate", run.plan.unit, change=True, quantity="Gate stroke")
+    elif name == "overlay_freq":
+        axis = axis_of("freq_dev", run.plan.unit, s["freq_dev"])
+    else:
+        axis = axis_of("Sim_pmec", run.plan.unit)
+    caption = (f"Test #{n}. Closed loop test and simulations. {OVERLAY_QUANTITY[name]}"
+               + ("; the test filtered (Butterworth, order "
+                  f"{test.filter_order}, {test.filter_cutoff_hz:g} Hz), raw behind"
+                  if filt is not None else "") + "; the residuals beneath")
+    return figures.overlay_plot(f"fig-t{n}-{name.replace('_', '-')}", caption, overlays, axis,
+                                start_s=test.start_s, window=win,
+                                zoom=zoom if name != "overlay_freq" else None,
+                                deviation=name == "overlay_gate")
 
 
 def _pss(figures, name, run, test, trace, numbers, win):
-    """The impact of the PSS: the test with it and its counterpart without (Figs. 22-23)."""
+    """The impact of the PSS: the test with it and its counterpart without (Figs. 22-23),
+    both in the signal's colour, the test without the PSS dashed."""
     n, t, s = test.number, trace.time_s, trace.signals
     k = "Sim_pelec" if name == "pss_power" else "freq_dev"
     if k not in s:
         return None
     other = pss_counterpart(run.plan, test, numbers)
-    series = [_s(f"Test #{n}, with PSS", t, s[k], COLORS["test"])]
+    series = [signal_series(k, f"Test #{n}, with PSS", t, s[k])]
     label = "alone (no test without PSS in the run)"
+    values = [s[k]]
     if other is not None:
         tr = run.trace(other.number)
         if k in tr.signals:
-            series.append(_s(f"Test #{other.number}, without PSS", tr.time_s,
-                             tr.signals[k], COLORS["second"], "--"))
+            series.append(signal_series(k, f"Test #{other.number}, without PSS", tr.time_s,
+                                        tr.signals[k], "--"))
+            values.append(tr.signals[k])
             label = f"with and without PSS (Test #{other.number})"
     what = "Simulated electric power" if k == "Sim_pelec" else "Frequency deviation"
     return figures.time_plot(f"fig-t{n}-{name.replace('_', '-')}",
                              f"Test #{n}. Impact of the PSS; {what}, {label}",
-                             series, POWER_LABEL if k == "Sim_pelec" else FREQ_LABEL,
+                             series, axis_of(k, run.plan.unit, np.concatenate(values)),
                              start_s=test.start_s, window=win)

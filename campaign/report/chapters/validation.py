@@ -11,20 +11,9 @@ from __future__ import annotations
 from ...analysis.records import Figures
 from ...validation.records import Calibration
 from ..formatting import fmt_fixed, fmt_value
-from ..style import COLORS
 from .figure_list import FigureList
-from .figure_list import series as _s
-from .test_figures import figure_window
-from .words import FREQ_LABEL, POWER_LABEL, SIGNAL_TEXT, STROKE_LABEL
-
-VALIDATION_SIGNALS = (("freq_dev", "frequency deviation", FREQ_LABEL),
-                      ("gate", "gate servomotor stroke", STROKE_LABEL),
-                      ("TU_pelec", "electric power TU_pelec", POWER_LABEL))
-OVERLAY_CURVES = (("Test", "measured", COLORS["test"], "-", 1.3),
-                  ("Plan's model", "plan", COLORS["model"], "--", None),
-                  ("Extended model", "extended", COLORS["second"], "-.", None),
-                  ("Classical model", "classical", COLORS["classical"], ":", None))
-"""The curves of an overlay figure: (label, the overlay's column, colour, dash, width)."""
+from .validation_figures import validation_figures
+from .words import SIGNAL_TEXT
 
 
 def _measured_droop(f: Figures):
@@ -119,30 +108,3 @@ def _pct(x) -> str:
     if x is None or x != x:
         return ""
     return fmt_fixed(100 * x, 1 if abs(x) >= 0.01 else 2)
-
-
-def validation_figures(run, figures: FigureList, curves) -> list:
-    """Add each validated test's overlays to ``figures``: the frequency deviation (closed
-    loop tests), the gate and the electric power, measured and simulated."""
-    v = curves.validation
-    out = []
-    for n in v.tests:
-        overlay = curves.overlay(n)
-        if overlay is None:
-            continue
-        t = overlay.time_s
-        test = run.plan.test(n)
-        for sig, what, ylabel in VALIDATION_SIGNALS:
-            if (sig, "measured") not in overlay.columns or (
-                    sig == "freq_dev" and test.mode != "closed_loop"):
-                continue
-            series = []
-            for label, key, color, dash, width in OVERLAY_CURVES:
-                if (sig, key) in overlay.columns and not (key == "extended" and not v.causes):
-                    series.append(_s(label, t, overlay.columns[sig, key], color, dash, width))
-            out.append(figures.time_plot(
-                f"fig-val-t{n}-{sig.lower()}",
-                f"Test #{n}. Test and simulations: {what}",
-                series, ylabel, start_s=test.start_s,
-                window=figure_window(test, run.analysis(n), float(t[-1]))))
-    return out
