@@ -23,17 +23,17 @@ from matplotlib.figure import Figure
 from .style import (
     COLORS,
     MODEL_COLORS,
-    RAW_ALPHA,
     TEXT_WIDTH_IN,
     house_style,
+    light,
     new_figure,
     record_curve,
 )
 
 TIME_LABEL = "Time [s]"
-MAX_POINTS = 1600
-"""Most points drawn per curve (min-max envelope beyond): ten per millimetre of a figure."""
-ZOOM_POINTS = 800
+MAX_POINTS = 1200
+"""Most points drawn per curve (min-max envelope beyond): seven per millimetre of a figure."""
+ZOOM_POINTS = 600
 """Most points drawn per curve of a zoom panel."""
 PU_MARGIN_IN = 0.62
 """Right margin of a figure with a per-unit axis on the right [in]."""
@@ -79,6 +79,8 @@ class Series:
     width: float | None = None
     signal: str | None = None
     alpha: float | None = None
+    """Set (to the share of its colour kept) for a raw record drawn light behind its
+    filtered trace: no entry in the legend."""
 
 
 def thin(time_s, values, max_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -148,10 +150,11 @@ def _plot_series(ax, series: Sequence[Series], window=None, axis: Axis | None = 
         t, y = thin(*_clip(s.time_s, s.values, window), points)
         off = 0.0 if offsets is None else offsets[i]
         y = (y - off) * axis.per_pu
-        label = s.label if s.alpha is None else "_" + s.label
+        raw = s.alpha is not None  # a raw record behind its filtered trace: no legend entry
+        label = "_" + s.label if raw else s.label
         # within the autoscaled limits: no clip path (cheaper to draw in the PDF)
         (line,) = ax.plot(t, y, s.style, label=label, color=s.color, lw=s.width,
-                          alpha=s.alpha, clip_on=False, zorder=1.5 if s.alpha else 2)
+                          clip_on=False, zorder=1.5 if raw else 2)
         if s.signal is not None:
             line.set_gid(f"signal-{s.signal}-{id(line):x}")
         if record:
@@ -182,10 +185,28 @@ def _disturbance_line(ax, start_s):
         ax.axvline(start_s, color=COLORS["load"], lw=0.6, ls=":", zorder=0)
 
 
+def few_ticks(fig: Figure) -> None:
+    """At most 5 labelled ticks on a linear vertical axis and 7 on a linear time axis (3 on
+    a small residual panel): enough to read, and ticks are most of a figure's drawing
+    time."""
+    from matplotlib.ticker import MaxNLocator
+
+    for ax in fig.axes:
+        if not ax.axison:
+            continue
+        small = ax.get_position().height * fig.get_size_inches()[1] < 1.1
+        if ax.get_yscale() == "linear":
+            ax.yaxis.set_major_locator(MaxNLocator(nbins=3 if small else 5))
+        if ax.get_xscale() == "linear":
+            ax.xaxis.set_major_locator(MaxNLocator(nbins=7))
+
+
 def figure_legend(fig: Figure, axes, min_entries: int = 2) -> None:
     """One legend for the figure, in rows above its axes (never over the data): the entries
     of every axis, each label once. The figure grows by the legend's height, so the axes
-    keep their size. None when fewer than ``min_entries`` entries."""
+    keep their size. None when fewer than ``min_entries`` entries. Called last, it sets the
+    ticks too (:func:`few_ticks`)."""
+    few_ticks(fig)
     handles, labels = [], []
     for ax in axes:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
@@ -200,13 +221,15 @@ def figure_legend(fig: Figure, axes, min_entries: int = 2) -> None:
     entry = max(0.06 * len(lab) + 0.45 for lab in labels)  # 7 pt text, its line
     ncols = max(1, min(len(labels), int(avail // entry)))
     rows = math.ceil(len(labels) / ncols)
-    extra = 0.17 * rows + 0.1
+    titled = any(ax.get_title(loc="left") for ax in fig.axes)
+    extra = 0.17 * rows + 0.1 + (0.2 if titled else 0.0)
     top_in = (1 - pars.top) * h
     bottom_in = pars.bottom * h
     fig.set_size_inches(w, h + extra)
     fig.subplots_adjust(top=1 - (top_in + extra) / (h + extra), bottom=bottom_in / (h + extra))
     fig.legend(handles, labels, loc="lower left", ncols=ncols,
-               bbox_to_anchor=(pars.left, 1 - (top_in + extra - 0.06) / (h + extra)),
+               bbox_to_anchor=(pars.left, 1 - (top_in + extra - 0.06 - (0.2 if titled else 0.0))
+                               / (h + extra)),
                bbox_transform=fig.transFigure, borderpad=0.3, handletextpad=0.5)
 
 
@@ -442,8 +465,8 @@ def overlay_plot(overlays: Sequence[Overlay], ylabel, start_s: float | None = No
     for o in overlays:
         if o.filtered is not None:
             raw = o.measured
-            curves.append(Series(raw.label, raw.time_s, raw.values, raw.color, "-", 0.6,
-                                 raw.signal, RAW_ALPHA))
+            curves.append(Series(raw.label, raw.time_s, raw.values,
+                                 light(raw.color or COLORS["test"]), "-", 0.6, raw.signal, 1.0))
             curves.append(o.filtered)
         else:
             curves.append(o.measured)
@@ -486,17 +509,6 @@ def overlay_plot(overlays: Sequence[Overlay], ylabel, start_s: float | None = No
         if zoom is not None:
             az = fig.add_subplot(grid[0, 1])
             _zoom_panel(az, curves, axis, zoom, start_s, offsets)
-            if with_res:
-                az.set_xlabel("")
-                az_r = fig.add_subplot(grid[1, 1], sharex=az)
-                az.tick_params(labelbottom=False)
-                az_r.axhline(0.0, color="black", lw=0.5)
-                _disturbance_line(az_r, start_s)
-                for s in res_series:
-                    t, y = thin(*_clip(s.time_s, s.values, zoom[:2]), ZOOM_POINTS)
-                    az_r.plot(t, y * axis.per_pu, s.style, color=s.color, clip_on=False)
-                az_r.set_xlim(*zoom[:2])
-                az_r.set_xlabel(TIME_LABEL)
             _pu_axis(az, axis)
         else:
             _pu_axis(ax, axis)

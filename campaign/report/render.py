@@ -349,15 +349,18 @@ def write_pdf(html: str, base_dir: Path, out_pdf: Path, css: list[tuple[str, str
 
 
 def make_figures(jobs, folder: Path, progress: Progress | None = None,
-                 workers: int | None = None):
+                 workers: int | None = None, background_png: bool = False):
     """Make every figure once and save it in ``folder`` as ``figure-NN-<id>.svg`` (what the
     PDF shows), ``.png`` and ``.csv`` (the curves it plots, with their units).
 
-    With more than one CPU the figures are made by forked worker processes (they inherit
-    the data; nothing is pickled but the job's index). ``progress`` is told the stage
-    ``"Figures"``, one call per figure made (see :mod:`campaign.progress`).
+    With more than two CPUs the figures are made by forked worker processes (they inherit
+    the data; nothing is pickled but the job's index). Otherwise they are made here, and
+    with ``background_png`` their PNG copies are written by one forked process while the
+    caller lays out the PDF: call :func:`wait_png` on what this returns before using the
+    folder. ``progress`` is told the stage ``"Figures"``, one call per figure made (see
+    :mod:`campaign.progress`).
     """
-    from .style import save_figure
+    from .style import save_svg, write_curves_csv
 
     progress = progress or no_progress
     folder.mkdir(parents=True, exist_ok=True)
@@ -366,12 +369,59 @@ def make_figures(jobs, folder: Path, progress: Progress | None = None,
     progress("Figures", 0, total)
     if workers is None:
         workers = max(1, min((os.cpu_count() or 1) - 1, 4))
-    if workers > 1 and total > 4 and hasattr(os, "fork"):
-        _make_parallel(jobs, folder, progress, workers)
+    fork = hasattr(os, "fork")
+    if workers > 1 and total > 4 and fork:
+        _make_parallel(jobs, folder, progress, workers, png=not background_png)
+        if not background_png:
+            return None
+        # the PNG copies: the figures made again by one process while the PDF is laid out
+        made = [(job.make, folder / f"{_stem(job, i)}.png") for i, job in enumerate(jobs, 1)]
+    else:
+        made = []
+        for i, job in enumerate(jobs, start=1):
+            fig = job.make()
+            svg = folder / f"{_stem(job, i)}.svg"
+            save_svg(fig, svg)
+            write_curves_csv(fig, svg.with_suffix(".csv"))
+            made.append((fig, svg.with_suffix(".png")))
+            progress("Figures", i, total, job.caption)
+    if background_png and fork:
+        import multiprocessing as mp
+
+        writer = mp.get_context("fork").Process(target=_save_pngs, args=(made,), daemon=True)
+        writer.start()
+        return writer
+    _save_pngs(made)
+    return None
+
+
+def _save_pngs(made) -> None:
+    """Save each (figure, or the function that makes it; path) as PNG."""
+    from .style import save_png
+
+    for fig, path in made:
+        save_png(fig() if callable(fig) else fig, path)
+
+
+def wait_png(writer, cancel: bool = False) -> None:
+    """Wait for the PNG copies :func:`make_figures` writes in the background (``cancel``:
+    stop it, the report failed).
+
+    Raises
+    ------
+    ReportError
+        When the PNG copies could not be written.
+    """
+    if writer is None:
         return
-    for i, job in enumerate(jobs, start=1):
-        save_figure(job.make(), folder / f"{_stem(job, i)}.svg")
-        progress("Figures", i, total, job.caption)
+    if cancel:
+        writer.kill()
+        writer.join()
+        return
+    writer.join()
+    if writer.exitcode != 0:
+        raise ReportError(f"the figures' PNG copies could not be written (exit code "
+                          f"{writer.exitcode})")
 
 
 def _stem(job, i: int) -> str:
@@ -392,14 +442,20 @@ def assign_files(jobs, folder: Path) -> None:
 _JOBS: list = []
 
 
-def _make_one(i: int, path: str) -> int:
-    from .style import save_figure
+def _make_one(i: int, path: str, png: bool = True) -> int:
+    from .style import save_svg, write_curves_csv
 
-    save_figure(_JOBS[i].make(), path)
+    fig = _JOBS[i].make()
+    save_svg(fig, path)
+    write_curves_csv(fig, Path(path).with_suffix(".csv"))
+    if png:
+        from .style import save_png
+
+        save_png(fig, Path(path).with_suffix(".png"))
     return i
 
 
-def _make_parallel(jobs, folder, progress, workers):
+def _make_parallel(jobs, folder, progress, workers, png: bool = True):
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -408,7 +464,8 @@ def _make_parallel(jobs, folder, progress, workers):
     done = 0
     try:
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
-            futures = [pool.submit(_make_one, i, str(folder / f"{_stem(jobs[i], i + 1)}.svg"))
+            futures = [pool.submit(_make_one, i, str(folder / f"{_stem(jobs[i], i + 1)}.svg"),
+                                   png)
                        for i in range(len(jobs))]
             for fut in as_completed(futures):
                 i = fut.result()
@@ -499,9 +556,14 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
             progress("HTML", 0, None)
             html = render_with_contents(env, "report.html.j2", context)  # template errors first
             with guard_read(run, "the report's figures"):
-                make_figures(jobs, assets, progress)
+                png = make_figures(jobs, assets, progress, background_png=True)
             fetcher = LocalFetcher([run.folder, assets, *dirs])
-            pages = write_pdf(html, base, out_pdf, css, None, fetcher, progress)
+            try:
+                pages = write_pdf(html, base, out_pdf, css, None, fetcher, progress)
+            except BaseException:
+                wait_png(png, cancel=True)
+                raise
+            wait_png(png)
             figure_files = publish_figures(assets, figures_out,
                                            f"figures of {out_pdf.name}, made by campaign")
             html_path = None

@@ -61,7 +61,16 @@ MODEL_DASHES = {"plan": "--", "extended": "-.", "classical": ":"}
 """One dash per model."""
 
 RAW_ALPHA = 0.3
-"""Opacity of a raw record drawn light behind its filtered trace."""
+"""How much of its colour a raw record drawn light behind its filtered trace keeps (mixed
+with white: an opaque light colour, cheaper in the PDF than transparency)."""
+
+
+def light(color: str, share: float = RAW_ALPHA) -> str:
+    """``color`` mixed with white, ``share`` of the colour kept (``'#rrggbb'``)."""
+    from matplotlib.colors import to_rgb
+
+    r, g, b = (1 - share + share * c for c in to_rgb(color))
+    return f"#{round(255 * r):02x}{round(255 * g):02x}{round(255 * b):02x}"
 
 
 def signal_color(name: str) -> str:
@@ -133,11 +142,43 @@ def new_figure(height_in: float = 2.6, width_in: float = TEXT_WIDTH_IN, **margin
 
 
 def save_svg(figure: Figure, path: str | Path) -> Path:
-    """Write a figure as SVG (vector, text as text, no date in the file)."""
+    """Write a figure as SVG (vector, text as text, no date in the file), its groups that
+    carry nothing but an id flattened (:func:`flatten_svg`)."""
+    import io
+
     path = Path(path)
+    buf = io.BytesIO()
     with house_style():
-        figure.savefig(path, format="svg", metadata={"Date": None})
+        figure.savefig(buf, format="svg", metadata={"Date": None})
+    path.write_bytes(flatten_svg(buf.getvalue()))
     return path
+
+
+def flatten_svg(data: bytes) -> bytes:
+    """An SVG with its ``<g>`` elements that carry only an id (matplotlib wraps every
+    artist, tick and label in one) replaced by their children, and without its metadata:
+    the same drawing in less than half the elements, which the PDF's layout reads faster."""
+    import xml.etree.ElementTree as ET
+
+    svg = "http://www.w3.org/2000/svg"
+    ET.register_namespace("", svg)
+    ET.register_namespace("xlink", "http://www.w3.org/1999/xlink")
+    g, meta = f"{{{svg}}}g", f"{{{svg}}}metadata"
+
+    def flatten(el):
+        for child in el:
+            flatten(child)
+        kept = []
+        for child in el:
+            if child.tag == g and set(child.attrib) <= {"id"}:
+                kept.extend(child)
+            elif child.tag != meta:
+                kept.append(child)
+        el[:] = kept
+
+    root = ET.fromstring(data)
+    flatten(root)
+    return ET.tostring(root, encoding="utf-8", xml_declaration=True)
 
 
 PNG_DPI = 150
