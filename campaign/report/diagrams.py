@@ -346,20 +346,20 @@ def pss_diagram(bands, output_limit_pu: float, exciter_gain_pu: float,
         c = _Canvas(15.0, height, 0.62 * height)
         y_top = height - 0.8
         x_in = 1.55
-        c.text(0.1, y_top + 0.45, "Δf", ha="left", va="bottom", color=COLORS["test"])
-        c.text(0.1, y_top + 0.2, "island", ha="left", va="bottom", fontsize=6,
+        c.text(0.1, y_top + 0.1, "Δf", ha="left", va="bottom", color=COLORS["test"])
+        c.text(0.1, y_top - 0.1, "island", ha="left", va="top", fontsize=6,
                color=COLORS["load"])
-        c.ax.plot([0.1, x_in - 0.25], [y_top + 0.15, y_top + 0.15], color="#222222", lw=0.8)
         rows_y = [y_top - 1.1 * i for i in range(nb)]
-        c.ax.plot([x_in - 0.25, x_in - 0.25], [rows_y[-1], y_top + 0.15], color="#222222",
-                  lw=0.8)
+        c.ax.plot([0.1, x_in - 0.25], [y_top, y_top], color="#222222", lw=0.8)
+        if nb > 1:
+            c.ax.plot([x_in - 0.25, x_in - 0.25], [rows_y[-1], y_top], color="#222222", lw=0.8)
         ends = []
         for (name, tw, ks, lead_lags), y in zip(bands, rows_y, strict=True):
             blocks = [f"s·Tw / (1 + s·Tw)\nTw = {tw:g} s", f"Ks\n{ks:g} pu"]
             blocks += [f"(1 + {a:g}·s) / (1 + {b:g}·s)" for a, b in lead_lags]
             x = x_in - 0.25
             if name:
-                c.text(x + 0.1, y + 0.35, f"{name} band", ha="left", va="bottom", fontsize=6,
+                c.text(x + 0.4, y + 0.47, f"{name} band", ha="left", va="bottom", fontsize=6,
                        color=COLORS["load"])
             for text in blocks:
                 width = 0.115 * max(len(t) for t in text.split("\n")) + 0.4
@@ -390,15 +390,15 @@ def pss_diagram(bands, output_limit_pu: float, exciter_gain_pu: float,
         _, r_ka, _, _ = c.block(2.85, y_ex, f"KA\n{exciter_gain_pu:g} pu/pu")
         c.arrow([(1.82, y_ex), (2.85 - (r_ka - 2.85), y_ex)])
         x_v = r_ka + 0.8
-        c.arrow([(r_ka, y_ex), (x_v + 0.9, y_ex)], "ΔV")
+        l_np, r_np, _, _ = c.block(x_v + 2.35, y_ex, f"× P_load,0 · Np\nNp = "
+                                   f"{load_voltage_coefficient_np:g} pu/pu")
+        c.arrow([(r_ka, y_ex), (l_np, y_ex)], "ΔV")
         c.dot(x_v, y_ex)
         # the voltage transducer's feedback, beneath
         l_tr, _, _, _ = c.block(x_v - 1.7, 0.45,
                                 f"1 / (1 + TR·s)\nTR = {voltage_transducer_s:g} s")
         c.arrow([(x_v, y_ex), (x_v, 0.45), (x_v - 1.7 + (x_v - 1.7 - l_tr), 0.45)])
         c.arrow([(l_tr, 0.45), (1.6, 0.45), (1.6, y_ex - 0.22)])
-        _, r_np, _, _ = c.block(x_v + 2.35, y_ex, f"× P_load,0 · Np\nNp = "
-                                f"{load_voltage_coefficient_np:g} pu/pu")
         x_s2 = r_np + 0.7
         c.arrow([(r_np, y_ex), (x_s2 - 0.22, y_ex)])
         c.summer(x_s2, y_ex, {"w": "+", "n": "+"})

@@ -14,7 +14,7 @@ drew (:func:`campaign.report.style.record_curve`), which is its CSV.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -194,11 +194,13 @@ def few_ticks(fig: Figure) -> None:
     for ax in fig.axes:
         if not ax.axison:
             continue
-        small = ax.get_position().height * fig.get_size_inches()[1] < 1.1
+        w, h = fig.get_size_inches()
+        small = ax.get_position().height * h < 1.1
+        narrow = ax.get_position().width * w < 2.8
         if ax.get_yscale() == "linear":
             ax.yaxis.set_major_locator(MaxNLocator(nbins=3 if small else 5))
         if ax.get_xscale() == "linear":
-            ax.xaxis.set_major_locator(MaxNLocator(nbins=7))
+            ax.xaxis.set_major_locator(MaxNLocator(nbins=4 if narrow else 7))
 
 
 def figure_legend(fig: Figure, axes, min_entries: int = 2) -> None:
@@ -240,7 +242,7 @@ def _zoom_panel(ax, series, axis, zoom, start_s, offsets=None):
     _plot_series(ax, series, (t0, t1), axis, record=False, points=ZOOM_POINTS,
                  offsets=offsets)
     ax.set_xlim(t0, t1)
-    ax.set_title(title, loc="left")
+    ax.set_title(title, loc="left", fontsize=7.5)
     ax.set_xlabel(TIME_LABEL)
 
 
@@ -393,12 +395,16 @@ class Overlay:
         The record filtered (the methodology's Butterworth view).
     residual : bool
         Whether the residuals (record − model) are drawn in the panel below.
+    filter : callable, optional
+        The filter that made ``filtered`` (a function of the values on the record's
+        samples): the residuals are filtered by it (the record and the model seen alike).
     """
 
     measured: Series
     models: Sequence[Series] = ()
     filtered: Series | None = None
     residual: bool = True
+    filter: Callable | None = None
 
 
 @dataclass(frozen=True)
@@ -414,23 +420,27 @@ class Residual:
 
 
 def residuals(o: Overlay, deviation_start_s: float | None = None) -> list[Residual]:
-    """The residuals of an overlay: the record (filtered when it is) less each model, the
-    model interpolated on the record's samples [pu]. With ``deviation_start_s``, each curve
-    less its level before the disturbance first (the residual of the changes)."""
-    ref = o.filtered or o.measured
+    """The residuals of an overlay: the record less each model, the model interpolated on
+    the record's samples, filtered by the overlay's filter when it has one (the filtered
+    record less the filtered model: noise removed, and no filter artefact at a step) [pu].
+    With ``deviation_start_s``, each curve less its level before the disturbance first (the
+    residual of the changes)."""
+    ref = o.measured
     t = np.asarray(ref.time_s, dtype=float)
     y = np.asarray(ref.values, dtype=float)
     if deviation_start_s is not None:
-        y = y - initial_level(o.measured.time_s, o.measured.values, deviation_start_s)
+        y = y - initial_level(t, y, deviation_start_s)
     out = []
     for m in o.models:
         tm = np.asarray(m.time_s, dtype=float)
         ym = np.asarray(m.values, dtype=float)
         if deviation_start_s is not None:
             ym = ym - initial_level(tm, ym, deviation_start_s)
-        inside = (t >= tm[0]) & (t <= tm[-1])
+        inside = (t >= tm[0] - 1e-9) & (t <= tm[-1] + 1e-9)
         r = np.full_like(y, np.nan)
         r[inside] = y[inside] - np.interp(t[inside], tm, ym)
+        if o.filter is not None and inside.all():
+            r = np.asarray(o.filter(r), dtype=float)
         out.append(Residual(f"{ref.label.split(',')[0]} − {m.label}", t, r, m.color, m.style))
     return out
 
@@ -457,22 +467,28 @@ def overlay_plot(overlays: Sequence[Overlay], ylabel, start_s: float | None = No
         A zoom panel on the right over (from [s], to [s]) with its title (the water hammer).
     """
     axis = _as_axis(ylabel)
-    res_axis = Axis(f"Test − model [{axis.unit}]" if axis.unit else "Test − model",
-                    axis.per_pu, None)
+    res_axis = Axis(f"Residual [{axis.unit}]" if axis.unit else "Residual", axis.per_pu, None)
     dev = start_s if deviation else None
     with_res = any(o.residual and o.models for o in overlays)
     curves: list[Series] = []
+    zoomed: list[Series] = []  # the zoom shows the raw record: a filter smooths the verdicts
     for o in overlays:
+        raw = o.measured
         if o.filtered is not None:
-            raw = o.measured
             curves.append(Series(raw.label, raw.time_s, raw.values,
                                  light(raw.color or COLORS["test"]), "-", 0.6, raw.signal, 1.0))
             curves.append(o.filtered)
+            zoomed.append(Series(raw.label, raw.time_s, raw.values, raw.color, "-", 0.8,
+                                 raw.signal))
         else:
-            curves.append(o.measured)
+            curves.append(raw)
+            zoomed.append(raw)
         curves.extend(o.models)
+        zoomed.extend(o.models)
     offsets = ([initial_level(c.time_s, c.values, dev) for c in curves]
                if dev is not None else None)
+    zoom_offsets = ([initial_level(c.time_s, c.values, dev) for c in zoomed]
+                    if dev is not None else None)
     res = [r for o in overlays if o.residual for r in residuals(o, dev)]
     res_series = [Series(r.label, r.time_s, r.values, r.color, r.style, None) for r in res]
     with house_style():
@@ -501,14 +517,14 @@ def overlay_plot(overlays: Sequence[Overlay], ylabel, start_s: float | None = No
                           label=s.label)
                 record_curve(fig, t, y * axis.per_pu, TIME_LABEL,
                              _column(res_axis, s.label[1:]))
-            ax_r.set_ylabel(res_axis.label.replace(" [", "\n["))
+            ax_r.set_ylabel(res_axis.label)
             ax_r.set_xlabel(TIME_LABEL)
             _window(ax_r, window)
         else:
             ax.set_xlabel(TIME_LABEL)
         if zoom is not None:
             az = fig.add_subplot(grid[0, 1])
-            _zoom_panel(az, curves, axis, zoom, start_s, offsets)
+            _zoom_panel(az, zoomed, axis, zoom, start_s, zoom_offsets)
             _pu_axis(az, axis)
         else:
             _pu_axis(ax, axis)

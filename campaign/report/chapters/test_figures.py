@@ -77,19 +77,19 @@ def figure_window(test, res, t_end) -> tuple[float, float]:
     return (max(0.0, start - 5.0), start + span)
 
 
-def zoom_of(test, t_end: float) -> tuple[float, float, str] | None:
-    """The zoom panel of a test's figures, where its verdicts are made: the PID's jump and
-    the gate's first opening of a frequency step, the water hammer of a load step; None for
-    the other kinds. (from [s], to [s], title)."""
+def zoom_of(test, t_end: float, what: str = "") -> tuple[float, float, str] | None:
+    """The zoom panel of a test's figures, where its verdicts are made: the first
+    seconds of a frequency step (the PID's jump, the gate's fast opening) and of a load step
+    (the water hammer); None for the other kinds. (from [s], to [s], title: "First 3 s"
+    and ``what`` it shows)."""
     start = test.start_s
     kind = test.disturbance.kind
-    if kind == "frequency_step":
-        return (start - 0.5, min(t_end, start + PID_ZOOM_S),
-                f"PID jump and gate opening, first {PID_ZOOM_S:g} s")
-    if kind == "load_step":
-        return (start - 1.0, min(t_end, start + HAMMER_ZOOM_S),
-                f"Water hammer, first {HAMMER_ZOOM_S:g} s")
-    return None
+    span = {"frequency_step": (0.5, PID_ZOOM_S), "load_step": (1.0, HAMMER_ZOOM_S)}.get(kind)
+    if span is None:
+        return None
+    before, after = span
+    return (start - before, min(t_end, start + after),
+            f"First {after:g} s" + (f": {what}" if what else ""))
 
 
 def near_limits(freq_dev, island) -> bool:
@@ -130,7 +130,6 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
     start = test.start_s
     t_end = float(t[-1])
     win = figure_window(test, res, t_end)
-    zoom = zoom_of(test, t_end)
     out = []
     this = "Test" if run.source != "sim" else "Simulation"
 
@@ -154,7 +153,8 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
             job = figures.time_plot(f"fig-t{n}-pid-gate",
                                     f"Test #{n}. PID output and gate servomotor stroke",
                                     _stroke_series(t, s, have("pid_out", "gate")),
-                                    stroke_axis, start_s=start, window=win, zoom=zoom)
+                                    stroke_axis, start_s=start, window=win,
+                                    zoom=zoom_of(test, t_end, "PID jump, gate opening"))
         elif name == "power" and have("TU_pelec", "TU_pmec", "pmec"):
             keys = have("TU_pelec", "TU_pmec") or have("pmec")
             series = [signal_series(k, k, t, s[k]) for k in keys]
@@ -181,7 +181,8 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
         elif name == "bode" and res.figures.sweep:
             job = _bode(figures, n, res.figures)
         elif name == "power_estimate" and have("gate") and have("TU_pelec"):
-            job = _power_estimate(figures, plan, test, trace, win, zoom)
+            job = _power_estimate(figures, plan, test, trace, win,
+                                  zoom_of(test, t_end, "water hammer"))
         elif name == "freq" and have("freq_dev"):
             isl = plan.island
             job = figures.time_plot(
@@ -197,7 +198,9 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                 _stroke_series(t, s, have("gate", "pid_out")), stroke_axis, start_s=start,
                 window=win)
         elif name.startswith("overlay_"):
-            job = _overlay(figures, name, run, test, trace, this, curves, win, zoom)
+            job = _overlay(figures, name, run, test, trace, this, curves, win,
+                           zoom_of(test, t_end, "water hammer" if name == "overlay_power"
+                                   else "gate opening"))
         elif name in ("pss_power", "pss_freq"):
             job = _pss(figures, name, run, test, trace, numbers, win)
         if job is not None:
@@ -278,7 +281,7 @@ def record_overlay(name, label, t, y, models, filter_of=None, residual=True) -> 
         return Overlay(signal_series(name, label, t, y, width=1.3), models, None, residual)
     raw = signal_series(name, f"{label}, raw", t, y)
     filtered = signal_series(name, f"{label}, filtered", t, filter_of(y), width=1.3)
-    return Overlay(raw, models, filtered, residual)
+    return Overlay(raw, models, filtered, residual, filter_of)
 
 
 def model_series(key: str, label: str, t, y) -> Series:
@@ -325,8 +328,8 @@ def _overlay(figures, name, run, test, trace, this, curves, win, zoom):
         axis = axis_of("Sim_pmec", run.plan.unit)
     caption = (f"Test #{n}. Closed loop test and simulations. {OVERLAY_QUANTITY[name]}"
                + ("; the test filtered (Butterworth, order "
-                  f"{test.filter_order}, {test.filter_cutoff_hz:g} Hz), raw behind"
-                  if filt is not None else "") + "; the residuals beneath")
+                  f"{test.filter_order}, {test.filter_cutoff_hz:g} Hz), raw behind and in the "
+                  "zoom" if filt is not None else "") + "; the residuals (test − model) beneath")
     return figures.overlay_plot(f"fig-t{n}-{name.replace('_', '-')}", caption, overlays, axis,
                                 start_s=test.start_s, window=win,
                                 zoom=zoom if name != "overlay_freq" else None,

@@ -67,7 +67,6 @@ def _time_overlays(figures, run, test, overlay, with_extended) -> list:
     fs_hz = 1.0 / float(np.median(np.diff(t)))
     filt = test_filter(test, fs_hz)
     win = figure_window(test, run.analysis(n), float(t[-1]))
-    zoom = zoom_of(test, float(t[-1]))
     out = []
     for sig, what in VALIDATION_SIGNALS:
         if (sig, "measured") not in overlay.columns or (
@@ -82,14 +81,17 @@ def _time_overlays(figures, run, test, overlay, with_extended) -> list:
         else:
             axis = axis_of(sig, run.plan.unit, measured)
         filtered = (f"; the test filtered (Butterworth, order {test.filter_order}, "
-                    f"{test.filter_cutoff_hz:g} Hz), raw behind" if filt is not None else "")
+                    f"{test.filter_cutoff_hz:g} Hz), raw behind and in the zoom"
+                    if filt is not None else "")
         change = " (change from the initial stroke)" if sig == "gate" else ""
         out.append(figures.overlay_plot(
             f"fig-val-t{n}-{sig.lower()}",
             f"Test #{n}. Test and simulations: {what}{change}{filtered}; the residuals "
-            "beneath",
+            "(test − model) beneath",
             [o], axis, start_s=test.start_s, window=win,
-            zoom=zoom if sig != "freq_dev" else None, deviation=sig == "gate"))
+            zoom=zoom_of(test, float(t[-1]), "gate opening" if sig == "gate" else
+                         "water hammer" if test.mode == "closed_loop" else "power")
+            if sig != "freq_dev" else None, deviation=sig == "gate"))
     return out
 
 
