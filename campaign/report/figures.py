@@ -83,18 +83,14 @@ class Series:
     filtered trace: no entry in the legend."""
 
 
-def thin(time_s, values, max_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Thin a curve for drawing: the min and max of each of ``max_points / 2`` buckets.
-
-    Every extreme of the curve is kept (a peak never disappears); curves shorter than
-    ``max_points`` are returned as they are.
-    """
+def thin_indices(values, max_points: int | None = None) -> np.ndarray:
+    """The samples a thinned curve keeps: the min and max of each of ``max_points / 2``
+    buckets (all of them for a curve shorter than ``max_points``), in order."""
     max_points = max_points or MAX_POINTS
-    t = np.asarray(time_s, dtype=float)
     y = np.asarray(values, dtype=float)
-    n = t.size
+    n = y.size
     if n <= max_points:
-        return t, y
+        return np.arange(n)
     k = int(np.ceil(n / (max_points // 2)))  # samples per bucket
     rows = int(np.ceil(n / k))
     padded = np.empty(rows * k)
@@ -105,7 +101,18 @@ def thin(time_s, values, max_points: int | None = None) -> tuple[np.ndarray, np.
     i_min = base + np.argmin(block, axis=1)
     i_max = base + np.argmax(block, axis=1)
     idx = np.column_stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)]).ravel()
-    idx = np.unique(np.minimum(idx, n - 1))
+    return np.unique(np.minimum(idx, n - 1))
+
+
+def thin(time_s, values, max_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Thin a curve for drawing: the min and max of each of ``max_points / 2`` buckets.
+
+    Every extreme of the curve is kept (a peak never disappears); curves shorter than
+    ``max_points`` are returned as they are.
+    """
+    t = np.asarray(time_s, dtype=float)
+    y = np.asarray(values, dtype=float)
+    idx = thin_indices(y, max_points)
     return t[idx], y[idx]
 
 
@@ -147,9 +154,11 @@ def _plot_series(ax, series: Sequence[Series], window=None, axis: Axis | None = 
     axis = axis or Axis("")
     fig = ax.figure
     for i, s in enumerate(series):
-        t, y = thin(*_clip(s.time_s, s.values, window), points)
+        t_all, y_all = _clip(s.time_s, s.values, window)
         off = 0.0 if offsets is None else offsets[i]
-        y = (y - off) * axis.per_pu
+        y_all = (np.asarray(y_all, dtype=float) - off) * axis.per_pu
+        idx = thin_indices(y_all, points)
+        t, y = t_all[idx], y_all[idx]
         raw = s.alpha is not None  # a raw record behind its filtered trace: no legend entry
         label = "_" + s.label if raw else s.label
         # within the autoscaled limits: no clip path (cheaper to draw in the PDF)
@@ -157,8 +166,8 @@ def _plot_series(ax, series: Sequence[Series], window=None, axis: Axis | None = 
                           clip_on=False, zorder=1.5 if raw else 2)
         if s.signal is not None:
             line.set_gid(f"signal-{s.signal}-{id(line):x}")
-        if record:
-            record_curve(fig, t, y, TIME_LABEL, _column(axis, s.label))
+        if record:  # the whole curve: the CSV keeps what any of its curves drew
+            record_curve(fig, t_all, y_all, TIME_LABEL, _column(axis, s.label))
 
 
 def _pu_axis(ax, axis: Axis):
@@ -512,11 +521,12 @@ def overlay_plot(overlays: Sequence[Overlay], ylabel, start_s: float | None = No
             ax_r.axhline(0.0, color="black", lw=0.5)
             for s in res_series:
                 s = Series("_" + s.label, s.time_s, s.values, s.color, s.style)
-                t, y = thin(*_clip(s.time_s, s.values, window))
-                ax_r.plot(t, y * axis.per_pu, s.style, color=s.color, clip_on=False,
+                t_all, y_all = _clip(s.time_s, s.values, window)
+                y_all = np.asarray(y_all, dtype=float) * axis.per_pu
+                idx = thin_indices(np.nan_to_num(y_all))
+                ax_r.plot(t_all[idx], y_all[idx], s.style, color=s.color, clip_on=False,
                           label=s.label)
-                record_curve(fig, t, y * axis.per_pu, TIME_LABEL,
-                             _column(res_axis, s.label[1:]))
+                record_curve(fig, t_all, y_all, TIME_LABEL, _column(res_axis, s.label[1:]))
             ax_r.set_ylabel(res_axis.label)
             ax_r.set_xlabel(TIME_LABEL)
             _window(ax_r, window)

@@ -208,8 +208,11 @@ def record_curve(figure: Figure, x, y, x_label: str, y_label: str) -> None:
 
 def curves_table(figure: Figure) -> tuple[list[str], list[list]]:
     """The CSV of a figure as (header, columns): each abscissa once, followed by the curves
-    drawn on it, in the order drawn; a diagram's texts when it has no curves."""
+    drawn on it, in the order drawn, at the samples any of them kept when thinned for
+    drawing (every extreme of every curve); a diagram's texts when it has no curves."""
     import numpy as np
+
+    from .figures import thin_indices
 
     curves = figure.__dict__.get("campaign_curves") or []
     if not curves:  # a block diagram: its texts
@@ -226,11 +229,14 @@ def curves_table(figure: Figure) -> tuple[list[str], list[list]]:
             groups.append((x_label, x, [(y_label, y)]))
     header, columns, seen = [], [], {}
     for x_label, x, ys in groups:
+        x = np.asarray(x, dtype=float)
+        keep = np.unique(np.concatenate(
+            [thin_indices(np.nan_to_num(np.asarray(y, dtype=float))) for _, y in ys]))
         for label, values in [(x_label, x), *ys]:
             k = seen.get(label, 0)
             seen[label] = k + 1
             header.append(label if k == 0 else f"{label} ({k + 1})")
-            columns.append(np.asarray(values, dtype=float))
+            columns.append(np.asarray(values, dtype=float)[keep])
     return header, columns
 
 
@@ -240,6 +246,8 @@ def write_curves_csv(figure: Figure, path: str | Path) -> Path:
     figures (no float noise)."""
     import csv
 
+    import numpy as np
+
     path = Path(path)
     header, columns = curves_table(figure)
     rows = max((len(c) for c in columns), default=0)
@@ -248,7 +256,9 @@ def write_curves_csv(figure: Figure, path: str | Path) -> Path:
         if len(c) and isinstance(c[0], str):
             text_cols.append(list(c) + [""] * (rows - len(c)))
         else:
-            cells = [_number(v) for v in c]
+            finite = np.abs(c[np.isfinite(c)])
+            tiny = 1e-9 * float(finite.max()) if finite.size else 0.0
+            cells = [_number(v, tiny) for v in c]
             text_cols.append(cells + [""] * (rows - len(cells)))
     with path.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
@@ -257,9 +267,13 @@ def write_curves_csv(figure: Figure, path: str | Path) -> Path:
     return path
 
 
-def _number(v: float) -> str:
+def _number(v: float, tiny: float = 0.0) -> str:
+    """A CSV number: 7 significant figures, blank for NaN, 0 below ``tiny`` (a billionth of
+    its column's largest: float noise, ``1e-15`` of a curve in MW)."""
     if v != v:
         return ""
+    if abs(v) <= tiny:
+        return "0"
     text = f"{v:.7g}"
     return "0" if text in ("-0", "0") else text
 

@@ -183,7 +183,7 @@ def overlay_labels(plan, folder, columns, monkeypatch):
     jobs = figures_of_test(figures, run, plan.test(4), {"figures": {}}, trace, {4},
                         ModelCurves(run))
     job = next(j for j in jobs if j.id == "fig-t4-overlay-power")
-    return [s.label for s in job.make.args[0]]
+    return [c.label for o in job.make.args[0] for c in (o.measured, *o.models)]
 
 
 def test_the_closed_loop_figures_draw_what_the_validation_replayed(plan, tmp_path,
@@ -191,15 +191,13 @@ def test_the_closed_loop_figures_draw_what_the_validation_replayed(plan, tmp_pat
     labels = overlay_labels(plan, tmp_path, ["Sim_pelec_plan_pu", "Sim_pelec_classical_pu"],
                             monkeypatch)
     # the validation's overlays hold no Sim_pmec: no model curve of it, rather than one of
-    # another simulation
-    assert labels == ["Test mechanical power", "Test load", "Plan's model load",
-                      "Classical model load"]
+    # another simulation; the load is the test's (the disturbance, the same in the models)
+    assert labels == ["Test, mechanical power, raw", "Test, load"]
     labels = overlay_labels(plan, tmp_path, ["Sim_pmec_plan_pu", "Sim_pmec_classical_pu",
                                              "Sim_pelec_plan_pu", "Sim_pelec_classical_pu"],
                             monkeypatch)
-    assert labels == ["Test mechanical power", "Plan's model mechanical power",
-                      "Classical model mechanical power", "Test load", "Plan's model load",
-                      "Classical model load"]
+    assert labels == ["Test, mechanical power, raw", "Plan's model, mechanical power",
+                      "Classical model, mechanical power", "Test, load"]
 
 
 def test_every_extension_switched_on_adds_its_settings_rows(plan):

@@ -30,7 +30,7 @@ def test_a_report_replaces_its_own_and_says_when_it_was_stale(tiny_run):
     from pypdf import PdfReader
 
     text = " ".join(" ".join((p.extract_text() or "").split())
-                    for p in PdfReader(second.pdf).pages[:4])
+                    for p in PdfReader(second.pdf).pages[:6])  # after the lists
     assert "Files of the run folder were changed after the run" in text
     assert "plan.yaml: edited after the run" in text
     manifest = json.loads((tiny_run / "manifest.json").read_text())
@@ -67,3 +67,41 @@ def test_an_existing_file_that_is_not_its_report_is_never_replaced(tiny_run, tmp
     assert out.pdf.read_bytes().startswith(b"%PDF")
     assert "the user's page" not in out.html.read_text()
     assert (files / ".campaign-figures").is_file() and not (files / "notes.txt").exists()
+
+
+def test_a_re_render_replaces_the_figures_whole_and_a_failed_one_leaves_them(tiny_run,
+                                                                             monkeypatch):
+    from campaign.report import render as R
+
+    first = render_report(tiny_run)
+    folder = tiny_run / "figures"
+    assert first.figures_folder == folder
+    names = sorted(p.name for p in folder.iterdir())
+    assert len([n for n in names if n.endswith(".svg")]) == first.figures
+    (folder / "figure-99-left-over.svg").write_text("<svg/>")  # as if an older report's
+    second = render_report(tiny_run)
+    assert sorted(p.name for p in folder.iterdir()) == names  # replaced whole
+    stamp = {p.name: p.stat().st_mtime_ns for p in folder.iterdir()}
+
+    def fail(*args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(R, "write_pdf", fail)
+    with pytest.raises(OSError, match="disk full"):
+        render_report(tiny_run)
+    assert {p.name: p.stat().st_mtime_ns for p in folder.iterdir()} == stamp
+    assert not [p for p in tiny_run.iterdir() if p.name.startswith(".figures")]
+    assert second.figures == first.figures
+
+
+def test_a_figures_folder_that_is_not_the_tools_is_never_replaced(tiny_run):
+    folder = tiny_run / "figures"
+    folder.mkdir()
+    (folder / "photo.jpg").write_bytes(b"the engineer's photo")
+    with pytest.raises(ReportError, match=r"figures: exists and is not a figure folder this "
+                                          r"tool made"):
+        render_report(tiny_run)
+    assert (folder / "photo.jpg").read_bytes() == b"the engineer's photo"
+    other = render_report(tiny_run, out_pdf=tiny_run / "draft.pdf")
+    assert other.figures_folder == tiny_run / "draft-figures"
+    assert len(list(other.figures_folder.glob("*.png"))) == other.figures

@@ -27,8 +27,9 @@ def norm(text: str) -> str:
 
 
 def expected_figures(plan) -> int:
-    return MODEL_FIGURES + sum(PER_KIND[t.disturbance.kind] + (2 if t.pss else 0)
-                               for t in plan.tests)
+    # Figure 21 of the methodology, the PSS and the excitation system, with a pss section
+    return (MODEL_FIGURES + (1 if plan.pss is not None else 0)
+            + sum(PER_KIND[t.disturbance.kind] + (2 if t.pss else 0) for t in plan.tests))
 
 
 def contents_pages(pages):
@@ -151,3 +152,106 @@ def test_invalid_results(tiny_run):
     (tiny_run / "results.json").write_text("{not json")
     with pytest.raises(RunError, match=r"results.json:1: not valid JSON"):
         render_report(tiny_run)
+
+
+# ------------------------------------------------------------------- the figures' files
+
+
+def front_list(pages, title):
+    """The text of a list of the front matter, from its title to the end of the contents
+    pages."""
+    texts = [norm(p) for p in pages]
+    text = " ".join(texts[i] for i in contents_pages(texts))
+    return text.split(title, 1)[1]
+
+
+def list_of(pages, title, word):
+    """The entries' numbers of a list of the front matter ("Figure N: ..." or "Table N:
+    ..."); the next list's title ends it."""
+    part = front_list(pages, title)
+    for other in ("Table of illustrations", "List of tables"):
+        part = part.split(other, 1)[0]
+    return re.findall(rf"{word} (\d+): ", part)
+
+
+def test_every_figure_is_saved_in_the_run_folder_as_svg_png_and_csv(trimmed_report):
+    out = trimmed_report["out"]
+    folder = out.figures_folder
+    assert folder == trimmed_report["run"] / "figures"
+    lof = list_of(trimmed_report["pages"], "Table of illustrations", "Figure")
+    assert len(set(lof)) == out.figures  # every figure of the table of illustrations
+    for suffix in ("svg", "png", "csv"):
+        files = sorted(folder.glob(f"figure-*.{suffix}"))
+        assert len(files) == out.figures, suffix
+        assert [f.name[:9] for f in files] == [f"figure-{i:02d}" for i in
+                                                range(1, out.figures + 1)]
+    first = sorted(folder.glob("*.png"))[0].read_bytes()
+    assert first.startswith(b"\x89PNG")
+    # a CSV's header names its curves with their units
+    (csv,) = folder.glob("figure-*-t1-pid-gate.csv")
+    header = csv.read_text().splitlines()[0]
+    assert header.startswith("Time [s],Stroke: PID output [%],Stroke: Gate stroke [%]")
+    manifest = json.loads((trimmed_report["run"] / "manifest.json").read_text())
+    (entry,) = manifest["reports"]
+    assert entry["figures"] == "figures" and len(entry["figure_files"]) == 3 * out.figures
+
+
+def test_one_colour_per_signal_in_every_figure_of_the_report(trimmed_report):
+    from campaign.report.chapters.figure_list import FigureList
+    from campaign.report.chapters.model_curves import ModelCurves
+    from campaign.report.chapters.tests import tests_chapter
+    from campaign.report.discussion import parse_discussion
+    from campaign.report.figures import BodeCurve, Overlay, Series
+    from campaign.report.style import SIGNAL_COLORS
+    from campaign.run_folder import open_run
+
+    run = open_run(trimmed_report["run"])
+    figures = FigureList()
+    disc = parse_discussion(trimmed_report["out"].discussion, run.test_numbers)
+    tests_chapter(run, disc, figures, ModelCurves(run))
+    colours: dict[str, set] = {}
+
+    def visit(x):
+        if isinstance(x, (list, tuple)):
+            for y in x:
+                visit(y)
+        elif isinstance(x, Overlay):
+            visit([x.measured, x.filtered, *x.models])
+        elif isinstance(x, (Series, BodeCurve)) and x.signal is not None:
+            colours.setdefault(x.signal, set()).add(x.color)
+
+    for job in figures.jobs:
+        visit(list(job.make.args) + list(job.make.keywords.values()))
+    assert {"freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pmec"} <= set(colours)
+    for signal, seen in colours.items():
+        assert seen == {SIGNAL_COLORS[signal]}, signal
+
+
+def test_the_pss_diagram_is_in_the_governor_chapter(trimmed_report):
+    pages = [norm(p) for p in trimmed_report["pages"]]
+    caption = "PSS and excitation system model in the closed loop (islanded mode) tests"
+    body = [i for i, p in enumerate(pages) if i not in contents_pages(pages) and caption in p]
+    assert body
+    assert "Speed governor model" in pages[body[0]]
+
+
+def test_the_list_of_tables_lists_every_table_caption(trimmed_report):
+    html = trimmed_report["out"].html.read_text()
+    captions = re.findall(r'<table id="[^"]+" class="numbered[^"]*">\s*<caption>(.*?)</caption>',
+                          html, re.S)
+    assert len(captions) > 20
+    pages = trimmed_report["pages"]
+    lot = list_of(pages, "List of tables", "Table")
+    assert lot == [str(i) for i in range(1, len(captions) + 1)]
+    text = front_list(pages, "List of tables")
+    import html as h
+
+    for c in captions:
+        words = norm(re.sub("<[^>]+>", "", h.unescape(c)))
+        assert words[:40] in text, words
+
+
+def test_figure_references_are_words_not_run_on_lists(trimmed_report):
+    text = norm(" ".join(trimmed_report["pages"]))
+    assert not re.search(r"Figure \d+[A-Za-z]", text)  # "Figure 50compare"
+    assert "The figures of this test:" in text
