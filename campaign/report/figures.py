@@ -31,9 +31,10 @@ from .style import (
 )
 
 TIME_LABEL = "Time [s]"
-MAX_POINTS = 1200
-"""Most points drawn per curve (min-max envelope beyond): seven per millimetre of a figure."""
-ZOOM_POINTS = 600
+MAX_POINTS = 800
+"""Most points drawn per curve (min-max envelope beyond, every peak kept): five per
+millimetre of a figure, finer than the line's width."""
+ZOOM_POINTS = 400
 """Most points drawn per curve of a zoom panel."""
 PU_MARGIN_IN = 0.62
 """Right margin of a figure with a per-unit axis on the right [in]."""
@@ -348,8 +349,11 @@ def power_with_water_hammer(series: Sequence[Series], start_s: float, hammer: di
             ax_zoom.annotate(
                 f"water hammer\n{size}{100 * depth:+.1f} %, "
                 f"{float(hammer.get('duration_s') or 0):.1f} s",
-                xy=(t_ext, y_ext), xytext=(0.45, 0.12 if depth < 0 else 0.8),
-                textcoords="axes fraction", color=COLORS["mark"], fontsize=7,
+                # in the corner the record leaves empty: it rises after a dip, falls after
+                # a rise
+                xy=(t_ext, y_ext), xytext=(0.97, 0.08 if depth < 0 else 0.92),
+                textcoords="axes fraction", ha="right", va="bottom" if depth < 0 else "top",
+                color=COLORS["mark"], fontsize=7,
                 arrowprops={"arrowstyle": "->", "color": COLORS["mark"], "lw": 0.7},
                 bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none"},
             )

@@ -353,14 +353,14 @@ def make_figures(jobs, folder: Path, progress: Progress | None = None,
     """Make every figure once and save it in ``folder`` as ``figure-NN-<id>.svg`` (what the
     PDF shows), ``.png`` and ``.csv`` (the curves it plots, with their units).
 
-    With more than two CPUs the figures are made by forked worker processes (they inherit
-    the data; nothing is pickled but the job's index). Otherwise they are made here, and
-    with ``background_png`` their PNG copies are written by one forked process while the
-    caller lays out the PDF: call :func:`wait_png` on what this returns before using the
-    folder. ``progress`` is told the stage ``"Figures"``, one call per figure made (see
+    With more than one CPU the figures are made by forked worker processes (they inherit
+    the data; nothing is pickled but the job's index), otherwise here. With
+    ``background_png`` their PNG and CSV copies are written by one forked process while the
+    caller lays out the PDF (from the figures made here, or made again there): call
+    :func:`wait_png` on what this returns before using the folder. ``progress`` is told the stage ``"Figures"``, one call per figure made (see
     :mod:`campaign.progress`).
     """
-    from .style import save_svg, write_curves_csv
+    from .style import save_svg
 
     progress = progress or no_progress
     folder.mkdir(parents=True, exist_ok=True)
@@ -368,39 +368,41 @@ def make_figures(jobs, folder: Path, progress: Progress | None = None,
     assign_files(jobs, folder)
     progress("Figures", 0, total)
     if workers is None:
-        workers = max(1, min((os.cpu_count() or 1) - 1, 4))
+        workers = max(1, min(os.cpu_count() or 1, 4))
     fork = hasattr(os, "fork")
     if workers > 1 and total > 4 and fork:
-        _make_parallel(jobs, folder, progress, workers, png=not background_png)
+        _make_parallel(jobs, folder, progress, workers, copies=not background_png)
         if not background_png:
             return None
-        # the PNG copies: the figures made again by one process while the PDF is laid out
-        made = [(job.make, folder / f"{_stem(job, i)}.png") for i, job in enumerate(jobs, 1)]
+        # the copies: the figures made again by one process while the PDF is laid out
+        made = [(job.make, folder / f"{_stem(job, i)}.svg") for i, job in enumerate(jobs, 1)]
     else:
         made = []
         for i, job in enumerate(jobs, start=1):
             fig = job.make()
             svg = folder / f"{_stem(job, i)}.svg"
             save_svg(fig, svg)
-            write_curves_csv(fig, svg.with_suffix(".csv"))
-            made.append((fig, svg.with_suffix(".png")))
+            made.append((fig, svg))
             progress("Figures", i, total, job.caption)
     if background_png and fork:
         import multiprocessing as mp
 
-        writer = mp.get_context("fork").Process(target=_save_pngs, args=(made,), daemon=True)
+        writer = mp.get_context("fork").Process(target=_save_copies, args=(made,), daemon=True)
         writer.start()
         return writer
-    _save_pngs(made)
+    _save_copies(made)
     return None
 
 
-def _save_pngs(made) -> None:
-    """Save each (figure, or the function that makes it; path) as PNG."""
-    from .style import save_png
+def _save_copies(made) -> None:
+    """Save each (figure, or the function that makes it; its SVG's path) as PNG and as the
+    CSV of its curves beside its SVG."""
+    from .style import save_png, write_curves_csv
 
-    for fig, path in made:
-        save_png(fig() if callable(fig) else fig, path)
+    for fig, svg in made:
+        fig = fig() if callable(fig) else fig
+        save_png(fig, svg.with_suffix(".png"))
+        write_curves_csv(fig, svg.with_suffix(".csv"))
 
 
 def wait_png(writer, cancel: bool = False) -> None:
@@ -442,20 +444,17 @@ def assign_files(jobs, folder: Path) -> None:
 _JOBS: list = []
 
 
-def _make_one(i: int, path: str, png: bool = True) -> int:
-    from .style import save_svg, write_curves_csv
+def _make_one(i: int, path: str, copies: bool = True) -> int:
+    from .style import save_svg
 
     fig = _JOBS[i].make()
     save_svg(fig, path)
-    write_curves_csv(fig, Path(path).with_suffix(".csv"))
-    if png:
-        from .style import save_png
-
-        save_png(fig, Path(path).with_suffix(".png"))
+    if copies:
+        _save_copies([(fig, Path(path))])
     return i
 
 
-def _make_parallel(jobs, folder, progress, workers, png: bool = True):
+def _make_parallel(jobs, folder, progress, workers, copies: bool = True):
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -465,7 +464,7 @@ def _make_parallel(jobs, folder, progress, workers, png: bool = True):
     try:
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
             futures = [pool.submit(_make_one, i, str(folder / f"{_stem(jobs[i], i + 1)}.svg"),
-                                   png)
+                                   copies)
                        for i in range(len(jobs))]
             for fut in as_completed(futures):
                 i = fut.result()

@@ -39,10 +39,10 @@ SIGNAL_COLORS = {
     "pid_out": "#e07b00",    # orange
     "gate": "#2a9d3f",       # green
     "TU_pelec": "#c0262d",   # red
-    "TU_pmec": "#8c564b",    # brown
+    "TU_pmec": "#e377c2",    # pink
     "Sim_pmec": "#7b4fb0",   # purple
     "Sim_pelec": "#5f6b75",  # slate (the island's load)
-    "pmec": "#a6761d",       # ochre
+    "pmec": "#8c564b",       # brown
     "head": "#138d90",       # teal
     "flow": "#4d6d9a",       # steel blue
     "pss_dv": "#b8860b",     # dark gold

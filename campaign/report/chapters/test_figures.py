@@ -198,9 +198,10 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                 _stroke_series(t, s, have("gate", "pid_out")), stroke_axis, start_s=start,
                 window=win)
         elif name.startswith("overlay_"):
+            # the zoom where a verdict is made: the water hammer, in the power
             job = _overlay(figures, name, run, test, trace, this, curves, win,
-                           zoom_of(test, t_end, "water hammer" if name == "overlay_power"
-                                   else "gate opening"))
+                           zoom_of(test, t_end, "water hammer")
+                           if name == "overlay_power" else None)
         elif name in ("pss_power", "pss_freq"):
             job = _pss(figures, name, run, test, trace, numbers, win)
         if job is not None:
@@ -331,8 +332,7 @@ def _overlay(figures, name, run, test, trace, this, curves, win, zoom):
                   f"{test.filter_order}, {test.filter_cutoff_hz:g} Hz), raw behind and in the "
                   "zoom" if filt is not None else "") + "; the residuals (test − model) beneath")
     return figures.overlay_plot(f"fig-t{n}-{name.replace('_', '-')}", caption, overlays, axis,
-                                start_s=test.start_s, window=win,
-                                zoom=zoom if name != "overlay_freq" else None,
+                                start_s=test.start_s, window=win, zoom=zoom,
                                 deviation=name == "overlay_gate")
 
 

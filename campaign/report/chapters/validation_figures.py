@@ -89,10 +89,18 @@ def _time_overlays(figures, run, test, overlay, with_extended) -> list:
             f"Test #{n}. Test and simulations: {what}{change}{filtered}; the residuals "
             "(test − model) beneath",
             [o], axis, start_s=test.start_s, window=win,
-            zoom=zoom_of(test, float(t[-1]), "gate opening" if sig == "gate" else
-                         "water hammer" if test.mode == "closed_loop" else "power")
-            if sig != "freq_dev" else None, deviation=sig == "gate"))
+            zoom=_zoom(test, sig, float(t[-1])), deviation=sig == "gate"))
     return out
+
+
+def _zoom(test, sig: str, t_end: float):
+    """The zoom where a test's verdicts are made: the gate's fast opening after a frequency
+    step, the water hammer in the power (a frequency step's, a load step's)."""
+    if sig == "TU_pelec":
+        return zoom_of(test, t_end, "water hammer")
+    if sig == "gate" and test.disturbance.kind == "frequency_step":
+        return zoom_of(test, t_end, "gate opening")
+    return None
 
 
 def _bode_overlays(figures, test, overlay, with_extended) -> list:
