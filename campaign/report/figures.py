@@ -230,7 +230,7 @@ def figure_legend(fig: Figure, axes, min_entries: int = 2) -> None:
     w, h = fig.get_size_inches()
     pars = fig.subplotpars
     avail = (pars.right - pars.left) * w
-    entry = max(0.06 * len(lab) + 0.45 for lab in labels)  # 7 pt text, its line
+    entry = max(0.055 * len(lab) + 0.42 for lab in labels)  # 7 pt text, its line
     ncols = max(1, min(len(labels), int(avail // entry)))
     rows = math.ceil(len(labels) / ncols)
     titled = any(ax.get_title(loc="left") for ax in fig.axes)

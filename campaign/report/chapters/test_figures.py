@@ -301,6 +301,14 @@ def test_filter(test, fs_hz):
     return lambda y: butterworth_lowpass(y, fs_hz, cutoff, order)
 
 
+def filter_words(test, filt, zoom) -> str:
+    """What a caption says of the filter of a record drawn against its models."""
+    if filt is None:
+        return ""
+    return (f"; the test filtered (Butterworth, order {test.filter_order}, "
+            f"{test.filter_cutoff_hz:g} Hz), raw behind" + (" and in the zoom" if zoom else ""))
+
+
 def _overlay(figures, name, run, test, trace, this, curves, win, zoom):
     """A closed loop test and its simulations (Figures 18-20), the residuals beneath."""
     n, t, s = test.number, trace.time_s, trace.signals
@@ -328,9 +336,7 @@ def _overlay(figures, name, run, test, trace, this, curves, win, zoom):
     else:
         axis = axis_of("Sim_pmec", run.plan.unit)
     caption = (f"Test #{n}. Closed loop test and simulations. {OVERLAY_QUANTITY[name]}"
-               + ("; the test filtered (Butterworth, order "
-                  f"{test.filter_order}, {test.filter_cutoff_hz:g} Hz), raw behind and in the "
-                  "zoom" if filt is not None else "") + "; the residuals (test − model) beneath")
+               + filter_words(test, filt, zoom) + "; the residuals (test − model) beneath")
     return figures.overlay_plot(f"fig-t{n}-{name.replace('_', '-')}", caption, overlays, axis,
                                 start_s=test.start_s, window=win, zoom=zoom,
                                 deviation=name == "overlay_gate")

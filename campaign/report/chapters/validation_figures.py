@@ -21,6 +21,7 @@ from ..style import MODEL_COLORS, MODEL_DASHES, signal_color
 from .figure_list import BodeCurve, FigureList, axis_of
 from .test_figures import (
     figure_window,
+    filter_words,
     model_series,
     record_overlay,
     test_filter,
@@ -80,16 +81,13 @@ def _time_overlays(figures, run, test, overlay, with_extended) -> list:
             axis = axis_of("gate", run.plan.unit, change=True, quantity="Gate stroke")
         else:
             axis = axis_of(sig, run.plan.unit, measured)
-        filtered = (f"; the test filtered (Butterworth, order {test.filter_order}, "
-                    f"{test.filter_cutoff_hz:g} Hz), raw behind and in the zoom"
-                    if filt is not None else "")
+        zoom = _zoom(test, sig, float(t[-1]))
         change = " (change from the initial stroke)" if sig == "gate" else ""
         out.append(figures.overlay_plot(
             f"fig-val-t{n}-{sig.lower()}",
-            f"Test #{n}. Test and simulations: {what}{change}{filtered}; the residuals "
-            "(test − model) beneath",
-            [o], axis, start_s=test.start_s, window=win,
-            zoom=_zoom(test, sig, float(t[-1])), deviation=sig == "gate"))
+            f"Test #{n}. Test and simulations: {what}{change}"
+            f"{filter_words(test, filt, zoom)}; the residuals (test − model) beneath",
+            [o], axis, start_s=test.start_s, window=win, zoom=zoom, deviation=sig == "gate"))
     return out
 
 
