@@ -563,8 +563,13 @@ def render_report(run_dir, out_pdf=None, templates_dir=None, keep_html: bool = F
                 wait_png(png, cancel=True)
                 raise
             wait_png(png)
-            figure_files = publish_figures(assets, figures_out,
-                                           f"figures of {out_pdf.name}, made by campaign")
+            try:
+                figure_files = publish_figures(assets, figures_out,
+                                               f"figures of {out_pdf.name}, made by campaign")
+            except OSError as exc:
+                raise ReportError(f"{figures_out}: cannot write the figures "
+                                  f"({exc.strerror or exc}); the earlier ones are left as "
+                                  "they were") from None
             html_path = None
             if keep_html:  # beside the PDF, with its figures (the tool's own folder, marked)
                 from ..run_folder import ASSETS_MARK
