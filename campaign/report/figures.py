@@ -245,6 +245,28 @@ def figure_legend(fig: Figure, axes, min_entries: int = 2) -> None:
                bbox_transform=fig.transFigure, borderpad=0.3, handletextpad=0.5)
 
 
+def filtered_view(series: Sequence[Series], filter_of: Callable | None):
+    """The curves of a record's long view and of its zoom: with ``filter_of`` (the
+    methodology's Butterworth view), each signal's record filtered with its raw trace light
+    behind, and the raw record in the zoom (a filter smooths the jump and the water hammer
+    the zoom is for); the curves as they are without it, and for a curve that is no
+    signal's record."""
+    if filter_of is None:
+        return list(series), list(series)
+    main, zoom = [], []
+    for s in series:
+        if s.signal is None:
+            main.append(s)
+            zoom.append(s)
+            continue
+        main.append(Series(f"{s.label}, raw", s.time_s, s.values,
+                           light(s.color or COLORS["test"]), "-", 0.6, s.signal, 1.0))
+        main.append(Series(s.label, s.time_s, filter_of(np.asarray(s.values, dtype=float)),
+                           s.color, s.style, s.width, s.signal))
+        zoom.append(Series(s.label, s.time_s, s.values, s.color, s.style, 0.8, s.signal))
+    return main, zoom
+
+
 def _zoom_panel(ax, series, axis, zoom, start_s, offsets=None):
     """The zoom panel: the curves over ``zoom`` = (from [s], to [s], title)."""
     t0, t1, title = zoom
@@ -259,7 +281,8 @@ def _zoom_panel(ax, series, axis, zoom, start_s, offsets=None):
 def time_plot(series: Sequence[Series], ylabel, start_s: float | None = None,
               window: tuple[float, float] | None = None, height_in: float = 2.4,
               hlines: Sequence[tuple[float, str]] = (),
-              zoom: tuple[float, float, str] | None = None) -> Figure:
+              zoom: tuple[float, float, str] | None = None,
+              filter_of: Callable | None = None) -> Figure:
     """Signals against time on one axis (the common layout of Figures 8, 10, 12, 15-20).
 
     Parameters
@@ -278,8 +301,11 @@ def time_plot(series: Sequence[Series], ylabel, start_s: float | None = None,
     zoom : (float, float, str), optional
         A zoom panel on the right over (from [s], to [s]), with its title: where a verdict
         is made (the PID's jump, the gate's first opening).
+    filter_of : callable, optional
+        The filter of a noisy record (:func:`filtered_view`).
     """
     axis = _as_axis(ylabel)
+    series, zoomed = filtered_view(series, filter_of)
     with house_style():
         fig = new_figure(height_in, **_margins([axis]))
         if zoom is None:
@@ -296,7 +322,7 @@ def time_plot(series: Sequence[Series], ylabel, start_s: float | None = None,
         axes[0].set_ylabel(axis.label)
         _window(axes[0], window)
         if zoom is not None:
-            _zoom_panel(axes[1], series, axis, zoom, start_s)
+            _zoom_panel(axes[1], zoomed, axis, zoom, start_s)
             if hlines:
                 axes[1].autoscale(axis="y")
         _pu_axis(axes[-1], axis)
@@ -306,7 +332,8 @@ def time_plot(series: Sequence[Series], ylabel, start_s: float | None = None,
 
 def power_with_water_hammer(series: Sequence[Series], start_s: float, hammer: dict | None,
                             window: tuple[float, float] | None = None,
-                            zoom_s: float = 8.0, ylabel="Power [pu]") -> Figure:
+                            zoom_s: float = 8.0, ylabel="Power [pu]",
+                            filter_of: Callable | None = None) -> Figure:
     """Power after a gate movement, the water hammer marked (Figure 9).
 
     Two panels: the record (left) and the first ``zoom_s`` seconds after the disturbance
@@ -323,16 +350,19 @@ def power_with_water_hammer(series: Sequence[Series], start_s: float, hammer: di
         ``time_to_extreme_s``, ``duration_s``; none marked if absent or zero.
     ylabel : Axis or str
         The power's axis (MW, pu on the right).
+    filter_of : callable, optional
+        The filter of a noisy record (:func:`filtered_view`).
     """
     axis = _as_axis(ylabel)
+    main, zoomed = filtered_view(series, filter_of)
     with house_style():
         fig = new_figure(2.5, top=0.3, **_margins([axis]))
         ax_full, ax_zoom = fig.subplots(1, 2, width_ratios=[1.5, 1])
         _disturbance_line(ax_full, start_s)
-        _plot_series(ax_full, series, window, axis)
+        _plot_series(ax_full, main, window, axis)
         _window(ax_full, window)
-        _zoom_panel(ax_zoom, series, axis, (start_s - 0.5, start_s + zoom_s,
-                                            f"First {zoom_s:g} s"), start_s)
+        _zoom_panel(ax_zoom, zoomed, axis, (start_s - 0.5, start_s + zoom_s,
+                                            f"First {zoom_s:g} s: water hammer"), start_s)
         ax_full.set_ylabel(axis.label)
         ax_full.set_xlabel(TIME_LABEL)
         if hammer and hammer.get("depth_pu") and series:
@@ -364,7 +394,7 @@ def power_with_water_hammer(series: Sequence[Series], start_s: float, hammer: di
 
 def stacked_time_plot(panels: Sequence[tuple[Sequence[Series], object]], start_s=None,
                       window=None, marks: Sequence[tuple[float, str]] = (),
-                      height_in: float = 3.4) -> Figure:
+                      height_in: float = 3.4, filter_of: Callable | None = None) -> Figure:
     """Several time plots sharing the time axis (gate and power of a gate ramp).
 
     Parameters
@@ -374,6 +404,8 @@ def stacked_time_plot(panels: Sequence[tuple[Sequence[Series], object]], start_s
     marks : sequence of (time_s, label)
         Instants marked on every panel (the gate's and the power's first movements), each
         with its own dash and an entry of the legend (labels never overlap).
+    filter_of : callable, optional
+        The filter of a noisy record (:func:`filtered_view`).
     """
     dashes = ["--", "-.", ":"]
     with house_style():
@@ -382,7 +414,7 @@ def stacked_time_plot(panels: Sequence[tuple[Sequence[Series], object]], start_s
         for ax, (series, ylabel) in zip(axes, panels, strict=True):
             axis = _as_axis(ylabel)
             _disturbance_line(ax, start_s)
-            _plot_series(ax, series, window, axis)
+            _plot_series(ax, filtered_view(series, filter_of)[0], window, axis)
             for k, (t_mark, label) in enumerate(marks):
                 ax.axvline(t_mark, color=COLORS["mark"], lw=0.8, ls=dashes[k % len(dashes)],
                            label=label)
@@ -676,6 +708,7 @@ def servo_characteristic(opening_pu, speed_pu_per_s, opening_rate_pu_per_s: floa
 
 
 __all__ = ["Axis", "BodeCurve", "Overlay", "Residual", "Series", "TEXT_WIDTH_IN",
-           "MODEL_COLORS", "bode", "characteristic", "figure_legend", "initial_level",
+           "MODEL_COLORS", "bode", "characteristic", "figure_legend", "filtered_view",
+           "initial_level",
            "overlay_plot", "power_with_water_hammer", "residuals", "servo_characteristic",
            "stacked_time_plot", "thin", "time_plot"]

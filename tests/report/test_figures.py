@@ -288,3 +288,20 @@ def test_the_pss_diagram_carries_the_plans_settings():
     two = diagrams.pss_diagram([("low", 10, 6, [(1, 0.5)]), ("high", 1, 2, [])], 0.1, 200,
                                0.02, 1.5)
     assert sum("Σ" == t.get_text() for t in two.axes[0].texts) == 3  # bands, exciter, load
+
+
+def test_a_noisy_record_is_seen_filtered_with_the_raw_behind_and_raw_in_the_zoom():
+    t = np.arange(0, 30, 0.01)
+    y = np.where(t > 5, 0.8, 0.7) + 0.003 * np.random.default_rng(2).standard_normal(t.size)
+    rec = F.Series("Gate stroke", t, y, "#2a9d3f", signal="gate")
+    est = F.Series("estimate", t, y)  # no signal's record: drawn as it is
+    main, zoom = F.filtered_view([rec, est], lambda v: np.full_like(v, 0.75))
+    assert [s.label for s in main] == ["Gate stroke, raw", "Gate stroke", "estimate"]
+    assert main[0].alpha is not None and main[0].color != rec.color  # light, opaque
+    np.testing.assert_allclose(main[1].values, 0.75)
+    assert [s.label for s in zoom] == ["Gate stroke", "estimate"]
+    np.testing.assert_array_equal(zoom[0].values, y)
+    fig = F.time_plot([rec], "Stroke [pu]", start_s=5.0, zoom=(4.5, 8.0, "First 3 s"),
+                      filter_of=lambda v: np.full_like(v, 0.75))
+    legend_labels = [t.get_text() for t in fig.legends[0].get_texts()] if fig.legends else []
+    assert "Gate stroke, raw" not in legend_labels

@@ -138,6 +138,12 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
 
     stroke_axis = axis_of("gate", u)
     power_axis = axis_of("TU_pelec", u)
+    # a bench record: filtered, the raw record light behind and in the zooms
+    filt = test_filter(test, trace.fs_hz) if run.source != "sim" else None
+
+    def seen(zoom=None) -> str:
+        return filter_words(test, filt, zoom).replace("the test filtered", "the records filtered")
+
     for name in test_figure_kinds(test):
         job = None
         if name == "injected" and have("freq_dev"):
@@ -150,19 +156,21 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                                     axis_of("freq_dev", u, s["freq_dev"]),
                                     start_s=start, window=win)
         elif name == "pid_gate" and have("pid_out", "gate"):
+            zoom = zoom_of(test, t_end, "PID jump, gate opening")
             job = figures.time_plot(f"fig-t{n}-pid-gate",
-                                    f"Test #{n}. PID output and gate servomotor stroke",
+                                    f"Test #{n}. PID output and gate servomotor stroke"
+                                    + seen(zoom),
                                     _stroke_series(t, s, have("pid_out", "gate")),
-                                    stroke_axis, start_s=start, window=win,
-                                    zoom=zoom_of(test, t_end, "PID jump, gate opening"))
+                                    stroke_axis, start_s=start, window=win, zoom=zoom,
+                                    filter_of=filt)
         elif name == "power" and have("TU_pelec", "TU_pmec", "pmec"):
             keys = have("TU_pelec", "TU_pmec") or have("pmec")
             series = [signal_series(k, k, t, s[k]) for k in keys]
             wh = (res.figures.water_hammer or {}).get(keys[0])
             job = figures.power_with_water_hammer(
-                f"fig-t{n}-power", f"Test #{n}. Power; the water hammer marked",
+                f"fig-t{n}-power", f"Test #{n}. Power; the water hammer marked" + seen(True),
                 series, start, wh.model_dump() if wh is not None else None, window=win,
-                ylabel=power_axis)
+                ylabel=power_axis, filter_of=filt)
         elif name == "gate_power" and have("gate") and have("TU_pelec", "TU_pmec", "pmec"):
             pk = have("TU_pelec", "TU_pmec", "pmec")[0]
             marks = []
@@ -174,15 +182,16 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                 marks.append((start + gdt + delay, f"power follows (+{delay:.2f} s)"))
             job = figures.stacked_time_plot(
                 f"fig-t{n}-gate-power",
-                f"Test #{n}. Gate servomotor stroke and power: the delay between them",
+                f"Test #{n}. Gate servomotor stroke and power: the delay between them"
+                + seen(),
                 [(_stroke_series(t, s, have("pid_out", "gate")), stroke_axis),
                  ([signal_series(pk, pk, t, s[pk])], power_axis)],
-                start_s=start, window=win, marks=marks)
+                start_s=start, window=win, marks=marks, filter_of=filt)
         elif name == "bode" and res.figures.sweep:
             job = _bode(figures, n, res.figures)
         elif name == "power_estimate" and have("gate") and have("TU_pelec"):
             job = _power_estimate(figures, plan, test, trace, win,
-                                  zoom_of(test, t_end, "water hammer"))
+                                  zoom_of(test, t_end, "water hammer"), filt)
         elif name == "freq" and have("freq_dev"):
             isl = plan.island
             job = figures.time_plot(
@@ -194,9 +203,9 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
                 if near_limits(s["freq_dev"], isl) else ())
         elif name == "gate" and have("gate"):
             job = figures.time_plot(
-                f"fig-t{n}-gate", f"Test #{n}. Gate servomotor stroke",
+                f"fig-t{n}-gate", f"Test #{n}. Gate servomotor stroke" + seen(),
                 _stroke_series(t, s, have("gate", "pid_out")), stroke_axis, start_s=start,
-                window=win)
+                window=win, filter_of=filt)
         elif name.startswith("overlay_"):
             # the zoom where a verdict is made: the water hammer, in the power
             job = _overlay(figures, name, run, test, trace, this, curves, win,
@@ -231,7 +240,7 @@ def _bode(figures, n, figs):
                         curves, figs.resonance_hz)
 
 
-def _power_estimate(figures, plan, test, trace, win, zoom):
+def _power_estimate(figures, plan, test, trace, win, zoom, filt=None):
     """Measured electric power and mechanical power estimated from P(G) (Figures 14, 17);
     a sinus' both filtered as the analysis filters them."""
     n, start = test.number, test.start_s
@@ -251,8 +260,17 @@ def _power_estimate(figures, plan, test, trace, win, zoom):
     else:
         meas = s["TU_pelec"]
         caption = (f"Test #{n}. Electric power transmitted to the grid and mechanical "
-                   "power estimated from the polynomial")
+                   "power estimated from the polynomial"
+                   + filter_words(test, filt, zoom).replace("the test filtered",
+                                                            "the records filtered"))
         labels = ("TU_pelec", "P(G) of the gate (Equation 10) + offset")
+        if filt is not None:  # the estimate is of the noisy gate: seen filtered too
+            est = filt(est)
+        return figures.time_plot(f"fig-t{n}-power-estimate", caption,
+                                 [signal_series("TU_pelec", labels[0], t, meas),
+                                  _estimate_series(labels[1], t, est)],
+                                 axis_of("TU_pelec", plan.unit), start_s=start, window=win,
+                                 zoom=zoom, filter_of=filt)
     return figures.time_plot(f"fig-t{n}-power-estimate", caption,
                              [signal_series("TU_pelec", labels[0], t, meas),
                               _estimate_series(labels[1], t, est)],
