@@ -109,9 +109,14 @@ def pss_counterpart(plan, test, numbers):
     return None
 
 
+def _words(name: str) -> str:
+    """A signal's label in a legend: "PID output", "Gate stroke", "TU_pelec"."""
+    w = STROKE_WORDS.get(name, name)
+    return w[0].upper() + w[1:]
+
+
 def _stroke_series(t, s, names):
-    return [signal_series(k, STROKE_WORDS[k][0].upper() + STROKE_WORDS[k][1:], t, s[k])
-            for k in names]
+    return [signal_series(k, _words(k), t, s[k]) for k in names]
 
 
 def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
@@ -225,8 +230,7 @@ def _bode(figures, n, figs):
     for k in ("pid_out", "gate", "TU_pelec"):
         r = figs.sweep.get(k)
         if r is not None and r.f_hz:
-            curves.append(BodeCurve(STROKE_WORDS.get(k, k).capitalize() if k != "TU_pelec"
-                                    else k,
+            curves.append(BodeCurve(_words(k),
                                     np.asarray(r.f_hz, dtype=float),
                                     np.asarray(r.gain, dtype=float),
                                     np.asarray(r.phase_deg, dtype=float),
