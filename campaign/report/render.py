@@ -10,6 +10,10 @@
 * The PDF is written by weasyprint with a ``base_url`` (the folder of the figures) and a URL
   fetcher that refuses everything but local files inside the run folder, the templates'
   folders and the report's own figures.
+* Every figure is drawn once and saved as ``figure-NN-<id>.svg`` (what the PDF shows),
+  ``.png`` and ``.csv`` (the curves it plots, with their units); with the PDF, they replace
+  the folder ``figures/`` beside it (``<stem>-figures/`` beside another PDF name) whole,
+  and the manifest lists them. A failed report leaves the earlier figures as they were.
 """
 
 from __future__ import annotations
