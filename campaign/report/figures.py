@@ -442,7 +442,8 @@ class Overlay:
         Whether the residuals (record − model) are drawn in the panel below.
     filter : callable, optional
         The filter that made ``filtered`` (a function of the values on the record's
-        samples): the residuals are filtered by it (the record and the model seen alike).
+        samples): the residuals are filtered by it (the record and the model seen alike),
+        and left blank within its ``edge_s`` attribute [s] of the record's ends.
     """
 
     measured: Series
@@ -486,6 +487,8 @@ def residuals(o: Overlay, deviation_start_s: float | None = None) -> list[Residu
         r[inside] = y[inside] - np.interp(t[inside], tm, ym)
         if o.filter is not None and inside.all():
             r = np.asarray(o.filter(r), dtype=float)
+            edge = getattr(o.filter, "edge_s", 0.0)  # the padding's reach: not the record's
+            r[(t < t[0] + edge) | (t > t[-1] - edge)] = np.nan
         out.append(Residual(f"{ref.label.split(',')[0]} − {m.label}", t, r, m.color, m.style))
     return out
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -223,9 +224,16 @@ def test_a_filtered_overlay_draws_the_raw_record_light_behind_and_filters_the_re
     assert o.filtered is not None and o.measured.label == "Test, raw"
     (r,) = F.residuals(o)
     # the noise is filtered out of the residual, and the step at 5 s leaves no artefact
-    # (the ends, where the forward-backward filter pads, excepted)
     inner = (t > 2) & (t < 38)
     assert np.abs(r.values[inner]).max() < 0.002 < np.abs(measured - model).max() / 5
+    # the ends, where the forward-backward filter pads, are left blank (2 s at 0.5 Hz)
+    from campaign.report.chapters.test_figures import test_filter
+
+    view = test_filter(SimpleNamespace(filter_order=5, filter_cutoff_hz=0.5), 100.0)
+    (r,) = F.residuals(record_overlay("gate", "Test", t, measured,
+                                      [F.Series("Plan's model", t, model)], view))
+    assert np.isnan(r.values[t < 2.0]).all() and np.isnan(r.values[t > 38.0]).all()
+    assert np.isfinite(r.values[inner]).all()
     fig = F.overlay_plot([o], "Stroke [pu]", start_s=5.0)
     labels_drawn = [line.get_label() for line in fig.axes[0].get_lines()]
     assert "_Test, raw" in labels_drawn and "Test, filtered" in labels_drawn

@@ -314,13 +314,19 @@ def model_series(key: str, label: str, t, y) -> Series:
 
 def test_filter(test, fs_hz):
     """The methodology's Butterworth view of a test's record (its plan's filter order and
-    cutoff), or None when the record's rate cannot carry the cutoff."""
+    cutoff), or None when the record's rate cannot carry the cutoff. Its ``edge_s`` is how
+    far the filter's padding reaches into each end of a record [s]."""
     from ...analysis.filters import butterworth_lowpass
 
     order, cutoff = test.filter_order, test.filter_cutoff_hz
     if not 0 < cutoff < fs_hz / 2:
         return None
-    return lambda y: butterworth_lowpass(y, fs_hz, cutoff, order)
+
+    def view(y):
+        return butterworth_lowpass(y, fs_hz, cutoff, order)
+
+    view.edge_s = 1.0 / cutoff  # what the forward-backward filter's padding reaches [s]
+    return view
 
 
 def filter_words(test, filt, zoom) -> str:
