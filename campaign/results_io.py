@@ -10,6 +10,9 @@ What the JSON holds, and what a record holds in memory:
 * a number that is not finite (a figure that could not be computed: NaN) is ``null`` in the
   file and None in the record, whether the record was just computed or read back;
 * numpy scalars and arrays are plain numbers and lists;
+* a number is written with :data:`SIGNIFICANT_DIGITS` significant digits, and float noise
+  (below :data:`NOISE_ABS`) as 0: ``75.0``, not ``74.99999999999994`` (in memory a record
+  keeps every digit; the traces' CSV files are not written here and keep theirs);
 * a key that an earlier version of campaign wrote under another name is read under that
   name too (the field's ``validation_alias``); a key no record knows is ignored.
 
@@ -50,6 +53,32 @@ def plain(value):
     return value
 
 
+SIGNIFICANT_DIGITS = 9
+"""Significant digits of a number in a results file: far beyond any measurement's, and
+short of the last digits of binary floating point."""
+
+NOISE_ABS = 1e-12
+"""A number below this magnitude is float noise in any of the results' units (pu, s, Hz,
+%, deg): written as 0 (:data:`campaign.report.formatting.NOISE_ABS` shows it so)."""
+
+
+def rounded(value):
+    """A JSON value with its numbers to :data:`SIGNIFICANT_DIGITS` significant digits and
+    float noise as 0, dicts and lists element by element (booleans, integers, strings and
+    None as they are)."""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return value
+        if abs(value) < NOISE_ABS:
+            return 0.0
+        return float(f"{value:.{SIGNIFICANT_DIGITS}g}")
+    if isinstance(value, dict):
+        return {k: rounded(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [rounded(v) for v in value]
+    return value
+
+
 class Record(BaseModel):
     """A result record: built from keyword arguments, a JSON object or a dataclass of the
     analysis with the same field names (``StepRecord.model_validate(step_figures)``); every
@@ -68,8 +97,8 @@ R = TypeVar("R", bound=Record)
 
 def to_json(record: Record) -> dict:
     """The JSON object of a record: the keys that were set, ``null`` for what was not
-    computed."""
-    return record.model_dump(mode="json", exclude_unset=True)
+    computed, the numbers :func:`rounded`."""
+    return rounded(record.model_dump(mode="json", exclude_unset=True))
 
 
 def from_json(cls: type[R], data) -> R:
@@ -93,8 +122,7 @@ def from_json(cls: type[R], data) -> R:
 
 def dumps(data: Record | dict) -> str:
     """The text of a results file: a record's (or a JSON object's) JSON, indented."""
-    if isinstance(data, Record):
-        data = to_json(data)
+    data = to_json(data) if isinstance(data, Record) else rounded(plain(data))
     return json.dumps(data, indent=1) + "\n"
 
 

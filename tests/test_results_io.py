@@ -55,7 +55,9 @@ def test_absent_is_not_written_and_not_computed_is_null():
         "levels": {"gate": {"initial": 0.5, "final": 0.6, "noise_std": 0.0}},
         "step": {"gate": {"initial": 0.5, "final": 0.6, "change": 0.1, "dead_time_s": 0.2,
                           "rise_time_s": None, "overshoot_pct": 0.0, "settling_time_s": None,
-                          "peak": 0.61, "peak_time_s": 3.0}},
+                          "peak": 0.61, "peak_time_s": 3.0, "response": "level",
+                          "peak_deviation": None, "peak_deviation_time_s": None,
+                          "settled": None}},
         "resonance_hz": None, "stop_time_s": None, "stable": True}
     again = from_json(Figures, to_json(figures))
     assert again == figures and to_json(again) == to_json(figures)
@@ -133,3 +135,15 @@ def test_a_validation_written_before_the_rename_reads():
         "1": {"gate": {"baseline": 0.03, "extended": 0.03}}}
     assert data["comparison"]["1"]["baseline"]["gate"]["trace_nrmse"] == 0.02
     assert "nrmse" not in data["comparison"]["1"]["baseline"]["gate"]
+
+
+def test_numbers_are_written_to_nine_significant_digits_and_noise_as_zero():
+    # 74.99999999999994 (a sum of floats) is 75 in the file; -4.3e-16 is float noise: 0
+    figures = Figures(levels={"gate": LevelsRecord(initial=74.99999999999994,
+                                                   final=-4.311366e-16, noise_std=0.0123456789123)})
+    written = to_json(figures)["levels"]["gate"]
+    assert written == {"initial": 75.0, "final": 0.0, "noise_std": 0.0123456789}
+    assert "74.99999" not in dumps(figures) and "e-16" not in dumps(figures)
+    # a plain dict (a command's --json) is rounded the same way; in memory nothing changes
+    assert dumps({"x": [0.1 + 0.2, np.float64(1e-17)]}) == '{\n "x": [\n  0.3,\n  0.0\n ]\n}\n'
+    assert figures.levels["gate"].initial == 74.99999999999994

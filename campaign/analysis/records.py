@@ -44,6 +44,13 @@ class StepRecord(Record):
     settling_time_s: Number
     peak: Number
     peak_time_s: Number
+    response: str | None = None
+    """``level``, ``excursion`` or ``none`` (None in a file written before it was kept)."""
+    peak_deviation: Number = None
+    """The largest departure from the initial level, signed: an excursion's nadir."""
+    peak_deviation_time_s: Number = None
+    settled: bool | None = None
+    """False: not settled within the record (``settling_time_s`` is None)."""
 
 
 class WaterHammerRecord(Record):
@@ -106,11 +113,13 @@ class Figures(Record):
     gate_max_rate_pu_per_s: Number = None
     """The gate's largest speed [pu/s] (signed)."""
     gate_delay_after_pid_s: Number = None
-    """The gate's dead time less the PID output's [s]."""
+    """The gate's dead time less the PID output's [s], never negative (None when the gate
+    moves first, and in a gate-control ramp, where the gate is driven)."""
     water_hammer: dict[str, WaterHammerRecord] | None = None
     """By power signal (``TU_pelec``, ``TU_pmec``, ``pmec``)."""
     power_delay_after_gate_s: Number = None
-    """A gate-control ramp's: when the power follows the gate [s]."""
+    """A gate-control ramp's delay between the gate and the power: from the gate's reaching
+    half its change to the power's [s]."""
     droop: DroopRecord | None = None
     # the closed loop family
     freq_min_pu: Number = None
@@ -143,10 +152,10 @@ class Figures(Record):
 
 class Judgement(Record):
     """An anticipated result of the plan (its fields: text, metric, signal, expected,
-    tolerance, min, max) and its verdict on the test.
+    tolerance, min, max, frequency_hz) and its verdict on the test.
 
     ``verdict`` is ``pass``, ``fail``, ``not judged`` (free text) or ``not computed``
-    (``reason`` says why); ``actual`` is the metric's value [``unit``].
+    (``reason`` says why in both); ``actual`` is the metric's value [``unit``].
 
     A judgement also reads by key, as the JSON object it is written as
     (``judgement["verdict"]``), for the callers that took it as one.
@@ -159,6 +168,7 @@ class Judgement(Record):
     tolerance: Number = None
     min: Number = None
     max: Number = None
+    frequency_hz: Number = None
     unit: str | None = None
     actual: Number = None
     verdict: str

@@ -21,9 +21,17 @@ from ..procedures.registry import families
 from . import frequency as fr
 from . import step as st
 from .records import Figures, Judgement, TestResult
-from .scope import POWER_SIGNALS, RESPONSE_SIGNALS, STEP_SIGNALS
+from .scope import AT_FREQUENCY, POWER_SIGNALS, RESPONSE_SIGNALS, STEP_SIGNALS
 
 # ----------------------------------------------------------------- per-family figures
+
+
+def _pu(x: float) -> str:
+    """A per-unit level in an observation's sentence, to 0.0001 pu, signed; what rounds to
+    0 (float noise, an exact 0) reads "0", never "-0.0000" or "+0.0000". The report's tables
+    use :func:`campaign.report.formatting.fmt_value`."""
+    text = f"{x:+.4f}"
+    return "0" if float(text) == 0.0 else text
 
 
 def _step_family(t, s, test, plan, out, notes):
@@ -37,12 +45,16 @@ def _step_family(t, s, test, plan, out, notes):
         jump = st.immediate_jump(t, s["pid_out"], start)
         out["pid_immediate_jump_pu"] = jump
         out["pid_rate_per_s"] = st.rate_of_change_per_s(t, s["pid_out"], start + 0.5, start + 5.0)
+    gate_ramp = test.disturbance.kind == "gate_ramp"
     if "gate" in s:
         out["gate_max_rate_pu_per_s"] = st.max_rate_per_s(t, s["gate"], start)
-        if "pid_out" in s:
+        if "pid_out" in s and not gate_ramp:  # a gate-control ramp drives the gate, not the PID
             d_pid = st.dead_time_s(t, s["pid_out"], start)
             d_gate = st.dead_time_s(t, s["gate"], start)
-            out["gate_delay_after_pid_s"] = d_gate - d_pid
+            # the gate follows the PID output: a delay is never negative (the gate moving
+            # first is no delay after the PID, and is not given)
+            delay = d_gate - d_pid
+            out["gate_delay_after_pid_s"] = delay if delay >= 0 else float("nan")
     hammers = {}
     if "gate" in s:
         for name in POWER_SIGNALS:
@@ -57,11 +69,10 @@ def _step_family(t, s, test, plan, out, notes):
             f"({abs(wh.depth_pct_of_change):.0f} % of its final change) for {wh.duration_s:.1f} s "
             f"before following the gate: water hammer."
         )
-    if "gate" in s and "TU_pelec" in s and test.disturbance.kind == "gate_ramp":
-        d_gate = st.dead_time_s(t, s["gate"], start)
-        # the power's delay: when it crosses back to its initial level, rising with the gate
-        out["power_delay_after_gate_s"] = wh.duration_s if wh is not None and wh.duration_s else (
-            st.dead_time_s(t, s["TU_pelec"], start) - d_gate)
+    if "gate" in s and "TU_pelec" in s and gate_ramp:
+        # the delay between the gate movement and the power variation (section 6.3): from
+        # the gate's reaching half its change to the power's reaching half its change
+        out["power_delay_after_gate_s"] = st.delay_after_s(t, s["gate"], s["TU_pelec"], start)
 
 
 def _droop_family(t, s, test, plan, out, notes):
@@ -81,8 +92,8 @@ def _droop_family(t, s, test, plan, out, notes):
     if math.isfinite(d.measured_droop_pu):
         agree = "coincides with" if abs(d.error_pu) <= 0.1 * r + 1e-4 else "differs from"
         notes.append(
-            f"Steady-state frequency deviation {lf.final:+.4f} pu for a {feedback} change of "
-            f"{lb.change:+.4f} pu: a droop of {100 * d.measured_droop_pu:.2f} %, which {agree} "
+            f"Steady-state frequency deviation {_pu(lf.final)} pu for a {feedback} change of "
+            f"{_pu(lb.change)} pu: a droop of {100 * d.measured_droop_pu:.2f} %, which {agree} "
             f"the {100 * r:.1f} % setting."
         )
 
@@ -106,8 +117,8 @@ def _closed_loop_family(t, s, test, plan, out, notes, stop_time_s):
         notes.append(f"The disturbance was stopped at {stop_time_s:.2f} s: the frequency "
                      f"deviation reached its limit.")
     notes.append(
-        f"The island frequency went to {out['freq_min_pu']:+.4f} / {out['freq_max_pu']:+.4f} pu "
-        f"and settled at {lv.final:+.4f} pu; the system is {'stable' if stable else 'not settled'}."
+        f"The island frequency went to {_pu(out['freq_min_pu'])} / {_pu(out['freq_max_pu'])} pu "
+        f"and settled at {_pu(lv.final)} pu; the system is {'stable' if stable else 'not settled'}."
     )
 
 
@@ -211,16 +222,42 @@ def _droop(m: Measured, signal):
     return m.figures.droop.measured_droop_pu if m.figures.droop is not None else None
 
 
+def _at_frequency(attr):
+    """A sweep's gain or phase at the expectation's ``frequency_hz``, interpolated on
+    log-frequency between the two nearest analysis points (None outside the sweep)."""
+    def get(m: Measured, signal, frequency_hz=None):
+        record = (m.figures.sweep or {}).get(signal)
+        if record is None or frequency_hz is None:
+            return None
+        f = np.array([np.nan if v is None else v for v in record.f_hz], dtype=float)
+        y = np.array([np.nan if v is None else v for v in getattr(record, attr)], dtype=float)
+        ok = np.isfinite(f) & np.isfinite(y) & (f > 0)
+        f, y = f[ok], y[ok]
+        if f.size < 2 or not f[0] <= frequency_hz <= f[-1]:
+            return None
+        value = float(np.interp(np.log(frequency_hz), np.log(f), y))
+        if attr == "phase_deg":  # as the sinus' phase: wrapped to (-180, 180]
+            value = float(fr._wrap_deg(value))
+        return value
+    return get
+
+
 METRICS: dict[str, tuple[Callable, str, str]] = {
-    "steady_state_change": (_of("step", "change"), "signal unit", "final minus initial level"),
-    "initial_value": (_of("step", "initial"), "signal unit", "level before the disturbance"),
-    "final_value": (_of("step", "final"), "signal unit", "mean over the last 5 s"),
-    "min_value": (_signal_stat(np.min), "signal unit", "lowest value after the disturbance"),
-    "max_value": (_signal_stat(np.max), "signal unit", "highest value after the disturbance"),
+    "steady_state_change": (_of("step", "change"), "pu", "final minus initial level"),
+    "initial_value": (_of("step", "initial"), "pu", "level before the disturbance"),
+    "final_value": (_of("step", "final"), "pu", "mean over the last 5 s"),
+    "min_value": (_signal_stat(np.min), "pu", "lowest value after the disturbance"),
+    "max_value": (_signal_stat(np.max), "pu", "highest value after the disturbance"),
     "dead_time_s": (_of("step", "dead_time_s"), "s", "first movement beyond the noise"),
     "rise_time_s": (_of("step", "rise_time_s"), "s", "10-90 % rise time"),
-    "overshoot_pct": (_of("step", "overshoot_pct"), "%", "peak beyond the final level"),
-    "settling_time_s": (_of("step", "settling_time_s"), "s", "into the 5 % band for good"),
+    "overshoot_pct": (_of("step", "overshoot_pct"), "%",
+                      "peak beyond the final level, in % of the final change"),
+    "settling_time_s": (_of("step", "settling_time_s"), "s",
+                        "into the 5 % band for good, at least 10 s before the record ends"),
+    "peak_deviation": (_of("step", "peak_deviation"), "pu",
+                       "largest departure from the initial level (an excursion's nadir)"),
+    "peak_deviation_time_s": (_of("step", "peak_deviation_time_s"), "s",
+                              "when the largest departure is reached"),
     "immediate_jump": (_figure("pid_immediate_jump_pu", (None, "pid_out")), "pu",
                        "jump of the PID output at the disturbance"),
     "rate_of_change": (_rate_of_change, "pu/s",
@@ -231,41 +268,80 @@ METRICS: dict[str, tuple[Callable, str, str]] = {
                          "depth in % of the change"),
     "water_hammer_duration_s": (_of("water_hammer", "duration_s"), "s", "time against the gate"),
     "resonance_hz": (_figure("resonance_hz"), "Hz", "power's resonance"),
+    "sweep_gain": (_at_frequency("gain"), "pu/pu",
+                   "sweep's gain against the frequency error at frequency_hz"),
+    "sweep_phase_deg": (_at_frequency("phase_deg"), "deg",
+                        "sweep's phase against the frequency error at frequency_hz"),
     "sinus_gain": (_of("sinus", "gain"), "pu/pu", "gain against the frequency error"),
     "sinus_phase_deg": (_of("sinus", "phase_deg"), "deg",
                         "phase against the frequency error (-freq_dev)"),
-    "stable": (_stable, "1 = stable", "closed loop settles, no stop"),
+    "stable": (_stable, "yes/no", "closed loop settles, no stop (1 = yes)"),
     "droop_pu": (_droop, "pu", "measured permanent droop"),
     "stop_time_s": (_figure("stop_time_s"), "s",
                     "when the disturbance was stopped at a frequency limit"),
 }
 """Metric name -> (function(measured, signal), unit, definition), the function taking a
-:class:`Measured` and returning None where the metric is not computed; where each is computed:
-:data:`~campaign.analysis.scope.METRIC_SCOPE`."""
+:class:`Measured` and returning None where the metric is not computed (the sweep's take the
+expectation's ``frequency_hz`` too); where each is computed:
+:data:`~campaign.analysis.scope.METRIC_SCOPE`. Every signal is in per unit of its base
+(:mod:`campaign.signals`)."""
+
+FREE_TEXT_REASON = ("free text: no metric is named, so nothing is computed to judge it "
+                    "(give it a metric to check)")
+"""Why an anticipated result without a metric is not judged."""
+
+
+def _not_computed_reason(expectation, measured: Measured) -> str:
+    """Why a metric has no value on a test, in the engineer's words."""
+    metric, signal = expectation.metric, expectation.signal
+    on = signal or "this test"
+    if metric == "settling_time_s" or metric == "rise_time_s" or metric == "overshoot_pct":
+        record = (measured.figures.step or {}).get(signal)
+        if record is not None:
+            if record.response == "none":
+                return f"{signal} does not move beyond its noise"
+            if metric == "settling_time_s" and record.settled is False:
+                return (f"{signal} is not settled within the record (in its band for less "
+                        "than 10 s before the end)")
+            if record.response == "excursion" and metric != "settling_time_s":
+                return (f"{signal} is an excursion that returns near its start, not a change "
+                        f"of level: {metric} is not defined (see peak_deviation)")
+            if metric == "rise_time_s":
+                return f"{signal} never reaches 90 % of its final change"
+    if metric in AT_FREQUENCY:
+        return (f"{signal} has no sweep response at {expectation.frequency_hz:g} Hz "
+                "(outside the swept band, or not recorded)")
+    if signal is not None and signal not in measured.after:
+        return f"{signal} is not recorded in this test"
+    return f"{metric} cannot be computed on {on}"
 
 
 def judge(expectation, measured: Measured) -> Judgement:
     """Evaluate one anticipated result on a test's figures and signals.
 
     Returns the expectation's fields with ``actual``, ``unit`` and ``verdict``: ``pass``,
-    ``fail``, ``not judged`` (free text) or ``not computed`` (with ``reason``).
+    ``fail``, ``not judged`` (free text, ``reason`` says so) or ``not computed`` (with
+    ``reason``).
     """
     row = expectation.model_dump()
     if expectation.metric is None:
-        return Judgement(**row, actual=None, verdict="not judged")
+        return Judgement(**row, actual=None, verdict="not judged", reason=FREE_TEXT_REASON)
     if expectation.metric not in METRICS:
         return Judgement(**row, actual=None, verdict="not computed",
                          reason=f"unknown metric (known: {', '.join(METRICS)})")
     fn, unit, _ = METRICS[expectation.metric]
-    value = fn(measured, expectation.signal)
+    if expectation.metric in AT_FREQUENCY:
+        value = fn(measured, expectation.signal, expectation.frequency_hz)
+    else:
+        value = fn(measured, expectation.signal)
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return Judgement(**row, unit=unit, actual=None, verdict="not computed",
-                         reason=f"{expectation.metric} cannot be computed on "
-                                f"{expectation.signal or 'this test'}")
+                         reason=_not_computed_reason(expectation, measured))
     value = float(value)
     ok = True
     if expectation.expected is not None:
-        ok &= abs(value - expectation.expected) <= expectation.tolerance
+        # a tolerance met to float noise is met (0.1 +- 0.005 accepts 0.095)
+        ok &= abs(value - expectation.expected) <= expectation.tolerance * (1 + 1e-9) + 1e-12
     if expectation.min is not None:
         ok &= value >= expectation.min
     if expectation.max is not None:

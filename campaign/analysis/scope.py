@@ -48,12 +48,16 @@ METRIC_SCOPE: dict[str, tuple[str, tuple[str, ...] | None, bool]] = {
     "rise_time_s": ("step", STEP_SIGNALS, True),
     "overshoot_pct": ("step", STEP_SIGNALS, True),
     "settling_time_s": ("step", STEP_SIGNALS, True),
+    "peak_deviation": ("step", STEP_SIGNALS, True),
+    "peak_deviation_time_s": ("step", STEP_SIGNALS, True),
     "immediate_jump": ("step", ("pid_out",), False),
     "rate_of_change": ("step", ("pid_out", "gate"), False),
     "water_hammer_depth": ("step", POWER_SIGNALS, True),
     "water_hammer_pct": ("step", POWER_SIGNALS, True),
     "water_hammer_duration_s": ("step", POWER_SIGNALS, True),
     "resonance_hz": ("sweep", ("TU_pelec",), False),
+    "sweep_gain": ("sweep", RESPONSE_SIGNALS, True),
+    "sweep_phase_deg": ("sweep", RESPONSE_SIGNALS, True),
     "sinus_gain": ("sinus", RESPONSE_SIGNALS, True),
     "sinus_phase_deg": ("sinus", RESPONSE_SIGNALS, True),
     "stable": ("closed_loop", ("freq_dev",), False),
@@ -63,3 +67,6 @@ METRIC_SCOPE: dict[str, tuple[str, tuple[str, ...] | None, bool]] = {
 """Metric -> (the family of :func:`families` a test needs, the signals it can be computed on
 (None: any), whether it needs one). The plan checks its anticipated results against it when
 it loads."""
+
+AT_FREQUENCY = frozenset({"sweep_gain", "sweep_phase_deg"})
+"""The metrics read at an anticipated result's ``frequency_hz`` (which they need)."""

@@ -39,7 +39,7 @@ def render_run(data: dict, out: Console) -> None:
     """The anticipated-against-actual table of a run (:func:`run_json`'s, each test's
     results as ``results.json`` holds them), its tally and its folder."""
     from ..analysis.records import TestResult
-    from ..report.formatting import fmt_expected, fmt_value
+    from ..report.formatting import fmt_actual, fmt_expected
     from ..results_io import from_json
 
     rows, counts = [], {}
@@ -47,8 +47,15 @@ def render_run(data: dict, out: Console) -> None:
         for e in from_json(TestResult, res).expectations:
             counts[e.verdict] = counts.get(e.verdict, 0) + 1
             metric = "" if e.metric is None else f"{e.metric}({e.signal or ''})"
-            rows.append((number, e.text or "", metric, fmt_expected(e), fmt_value(e.actual),
-                         Text(e.verdict, style=VERDICT_STYLE.get(e.verdict, ""))))
+            if e.metric is not None and e.frequency_hz is not None:
+                metric += f" at {e.frequency_hz:g} Hz"
+            unit = f" {e.unit}" if e.unit and e.unit not in ("yes/no",) else ""
+            expected = fmt_expected(e) + (unit if e.metric is not None else "")
+            actual = fmt_actual(e.metric, e.actual) + (unit if e.actual is not None else "")
+            verdict = Text(e.verdict, style=VERDICT_STYLE.get(e.verdict, ""))
+            if e.reason and e.verdict in ("not judged", "not computed"):
+                verdict.append(f": {e.reason}", style="dim")
+            rows.append((number, e.text or "", metric, expected, actual, verdict))
 
     def col(i, header, **kw):
         return Col(header, [r[i] for r in rows], **kw)
@@ -64,7 +71,7 @@ def render_run(data: dict, out: Console) -> None:
 
     number = col(0, "#", justify="right")
     tail = [col(3, "expected", justify="right", drop=2), col(4, "actual", justify="right"),
-            col(5, "verdict")]
+            col(5, "verdict", wrap=True, cap=16)]
     out.print(fit_table("Anticipated and actual results", [
         [number, col(1, "anticipated", wrap=True, cap=16), col(2, "metric"), *tail],
         [number, stacked(), *tail],

@@ -205,7 +205,7 @@ def test_reversed_calibration_table_in_mm():
         (schema.SignalFile, {"kind": "file", "target": "gate", "path": "a/../../x.csv",
                              "value_column": "v"}, r"which leaves the plan's folder"),
         (schema.Expectation, {"text": "x", "signal": "gate"},
-         r"metric: missing; a signal needs a metric computed on it"),
+         r"metric: missing; a signal or a frequency_hz needs a metric computed on it"),
         (schema.Expectation, {"text": "x" * 2001}, r"String should have at most 2000 characters"),
         (schema.Expectation, {"text": "two\nlines\tand a tab"}, None),
         (schema.Expectation, {"metric": "resonance_hz", "signal": "gate", "min": 0},

@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from ...analysis.scope import METRIC_SCOPE
+from ...analysis.scope import AT_FREQUENCY, METRIC_SCOPE
 from ...procedures.registry import BY_KIND, families
 from .base import (
     _FIGURE,
@@ -66,6 +66,10 @@ class Expectation(_Model):
     )
     min: float | None = Field(None, description="Lowest accepted value.", **_FIGURE)
     max: float | None = Field(None, description="Highest accepted value.", **_FIGURE)
+    frequency_hz: float | None = Field(
+        None, gt=0, le=1e4, description="Frequency a sweep's gain or phase is read at [Hz] "
+        "(sweep_gain, sweep_phase_deg only)."
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Expectation:
@@ -74,8 +78,9 @@ class Expectation(_Model):
                 raise ValueError("got neither metric nor text; expected a metric to check or a text")
             if any(v is not None for v in (self.expected, self.tolerance, self.min, self.max)):
                 raise ValueError("metric: missing; expected, tolerance, min and max need a metric")
-            if self.signal is not None:
-                raise ValueError("metric: missing; a signal needs a metric computed on it")
+            if self.signal is not None or self.frequency_hz is not None:
+                raise ValueError("metric: missing; a signal or a frequency_hz needs a metric "
+                                 "computed on it")
             return self
         if self.metric not in METRIC_SCOPE:
             near = difflib.get_close_matches(self.metric, METRICS, n=1, cutoff=0.6)
@@ -100,6 +105,15 @@ class Expectation(_Model):
             on = ", ".join(signals or SIGNALS)
             raise ValueError(
                 f"signal: missing; expected the signal {self.metric} is computed on: one of {on}"
+            )
+        if self.metric in AT_FREQUENCY and self.frequency_hz is None:
+            raise ValueError(
+                f"frequency_hz: missing; expected the frequency {self.metric} is read at [Hz]"
+            )
+        if self.metric not in AT_FREQUENCY and self.frequency_hz is not None:
+            raise ValueError(
+                f"frequency_hz: {self.metric} is not read at a frequency; expected "
+                f"frequency_hz only with {' or '.join(sorted(AT_FREQUENCY))}"
             )
         if self.expected is None and self.min is None and self.max is None:
             raise ValueError(
