@@ -189,6 +189,50 @@ def conduits(plan) -> list[tuple[str, str, str, str]]:
              f"{c.length_m / c.area_m2:.3f}") for i, c in enumerate(plan.unit.conduits)]
 
 
+FLAGS = {
+    "below no-load": ("†", "below no-load: the curves give a negative power, or a flow below "
+                           "the no-load flow, at this stroke; the unit produces no power "
+                           "there, and the value is the curves' extrapolation, not an "
+                           "operating point"),
+    "outside the data": ("‡", "outside the strokes of the plan's characteristics table: the "
+                              "value is extrapolated linearly beyond its last row"),
+}
+"""A characteristic value that is not the unit's: its marker and its footnote."""
+
+
+def characteristic_flag(plan, stroke_pu: float, flow_pu: float, power_pu: float) -> str | None:
+    """Why a point of the characteristics is not the unit's (a key of :data:`FLAGS`), or None.
+
+    ``below no-load``: the power is negative, or the flow below the no-load flow (the flow at
+    which Equation 9 gives no power); ``outside the data``: the stroke is beyond the rows of
+    the plan's characteristics table, where the curves are extended linearly.
+    """
+    u = plan.unit
+    table = u.characteristics.table
+    if table is not None:
+        g = (np.asarray(u.stroke_pu(table.stroke_mm), dtype=float) if table.stroke_mm is not None
+             else np.asarray(table.stroke_pct, dtype=float) / 100.0)
+        if stroke_pu < g.min() - 1e-9 or stroke_pu > g.max() + 1e-9:
+            return "outside the data"
+    no_load = characteristics_from_plan(u).no_load_flow_pu()
+    if power_pu < 0 or flow_pu < no_load - 1e-9:
+        return "below no-load"
+    return None
+
+
+def flag_fields(plan, stroke_pu: float, flow_pu: float, power_pu: float) -> dict:
+    """A table row's ``flag`` (a key of :data:`FLAGS` or None) and ``marker`` ("" if none)."""
+    flag = characteristic_flag(plan, stroke_pu, flow_pu, power_pu)
+    return {"flag": flag, "marker": FLAGS[flag][0] if flag else ""}
+
+
+def footnotes(rows) -> list[tuple[str, str]]:
+    """The footnotes of the flags a table's rows carry: (marker, text), in :data:`FLAGS`'
+    order."""
+    used = {r["flag"] for r in rows if r.get("flag")}
+    return [FLAGS[k] for k in FLAGS if k in used]
+
+
 def characteristic_strokes(plan) -> np.ndarray:
     """Strokes of the characteristics table [pu]: the table's rows, or every 10 %."""
     u = plan.unit
@@ -201,7 +245,8 @@ def characteristic_strokes(plan) -> np.ndarray:
 
 
 def characteristics_table(plan) -> list[dict]:
-    """Table 1: stroke (mm, %), flow (m3/s, pu), power (MW, pu) at rated head."""
+    """Table 1: stroke (mm, %), flow (m3/s, pu), power (MW, pu) at rated head, each row
+    with its ``flag`` and ``marker`` (:func:`flag_fields`: below no-load, outside the data)."""
     u = plan.unit
     ch = characteristics_from_plan(u)
     rows = []
@@ -212,13 +257,15 @@ def characteristics_table(plan) -> list[dict]:
             "stroke_mm": float(u.stroke_mm(g)), "stroke_pct": 100 * g,
             "flow_m3s": q * u.rated_flow_m3s, "flow_pu": q,
             "power_mw": p * u.rated_turbine_power_mw, "power_pu": p,
+            **flag_fields(plan, g, q, p),
         })
     return rows
 
 
 def steady_state_points(plan) -> list[dict]:
     """The steady-state monitoring points of section 6.2 with the values the preparation
-    data lead to expect at the campaign's gross head (the model's steady state)."""
+    data lead to expect at the campaign's gross head (the model's steady state), each row
+    with its ``flag`` and ``marker`` (:func:`flag_fields`)."""
     u = plan.unit
     ch = characteristics_from_plan(u)
     phi = head_loss_coefficient_pu(u.head_loss_at_rated_flow_m, u.rated_net_head_m)
@@ -234,6 +281,8 @@ def steady_state_points(plan) -> list[dict]:
             "flow_m3s": st.flow_pu * u.rated_flow_m3s,
             "power_mw": st.power_pu * u.rated_turbine_power_mw,
             "power_rated_head_mw": float(ch.power_at_rated_head_pu(g)) * u.rated_turbine_power_mw,
+            **flag_fields(plan, g, float(ch.flow_of_stroke(g)),
+                          min(st.power_pu, float(ch.power_at_rated_head_pu(g)))),
         })
     for p_mw in plan.steady_state.powers_mw:
         try:
@@ -247,5 +296,7 @@ def steady_state_points(plan) -> list[dict]:
             "flow_m3s": st.flow_pu * u.rated_flow_m3s, "power_mw": p_mw,
             "power_rated_head_mw": float(ch.power_at_rated_head_pu(st.stroke_pu))
             * u.rated_turbine_power_mw,
+            **flag_fields(plan, st.stroke_pu, float(ch.flow_of_stroke(st.stroke_pu)),
+                          float(ch.power_at_rated_head_pu(st.stroke_pu))),
         })
     return rows

@@ -24,7 +24,8 @@ def preparation_chapter(run) -> dict:
         "conduits": prep.conduits(plan),
         "checklist": checklist,
         "flagged": [i for i in checklist if i.flagged],
-        "steady_points": prep.steady_state_points(plan),
+        "steady_points": (points := prep.steady_state_points(plan)),
+        "steady_footnotes": prep.footnotes(points),
         "initial_states": initial_states(run),
     }
 

@@ -10,13 +10,47 @@ from __future__ import annotations
 
 from ...errors import CampaignError
 from ..discussion import render_markdown
-from ..formatting import fmt_expected, fmt_fixed, fmt_value
+from ..formatting import DASH, fmt_actual, fmt_expected, fmt_fixed, fmt_value, row_scale
 from .test_figures import figures_of_test
 from .words import KIND_TEXT, SIGNAL_TEXT, disturbance_text
 
 STEP_COLUMNS = [("initial", "initial", ""), ("final", "final", ""), ("change", "change", ""),
                 ("dead_time_s", "dead time", "s"), ("rise_time_s", "rise 10-90 %", "s"),
-                ("overshoot_pct", "overshoot", "%"), ("settling_time_s", "settling", "s")]
+                ("overshoot_pct", "overshoot", "%"),
+                ("peak_deviation", "peak deviation", ""),
+                ("peak_deviation_time_s", "at", "s"), ("settling_time_s", "settling", "s")]
+"""The step table's columns: (figure, header, unit); the levels and the peak deviation are in
+per unit of the signal's base."""
+
+LEVELS = ("initial", "final", "change", "peak_deviation")
+"""The step table's columns in the signal's unit, shown to the row's scale."""
+
+NOT_SETTLED = "not settled"
+"""The settling cell of a response not settled within the record."""
+
+
+def step_cells(f) -> list[str]:
+    """A step table's cells for one signal's :class:`~campaign.analysis.records.StepRecord`.
+
+    The levels are shown to the scale of the signal's largest level or departure (no float
+    noise); an excursion (the island frequency's dip) has its peak deviation and a dash for
+    overshoot and rise time; a level response its overshoot, relative to the final change,
+    and a dash for the peak deviation (its peak is in the overshoot); a response not settled
+    within the record reads "not settled".
+    """
+    scale = row_scale(f.initial, f.final, f.change, f.peak_deviation)
+    cells = []
+    for key, _, _ in STEP_COLUMNS:
+        value = getattr(f, key)
+        if key in ("peak_deviation", "peak_deviation_time_s") and f.response != "excursion":
+            cells.append(DASH)
+        elif key == "settling_time_s" and value is None and f.settled is False:
+            cells.append(NOT_SETTLED)
+        elif key in LEVELS:
+            cells.append(fmt_value(value, scale=scale))
+        else:
+            cells.append(fmt_value(value, digits=3))
+    return cells
 
 
 def tests_chapter(run, discussion, figures, curves) -> list[dict]:
@@ -126,22 +160,29 @@ def anticipated(test) -> list[dict]:
     """The plan's anticipated results: their text and the check they are judged by."""
     out = []
     for e in test.anticipated:
+        at = f" at {fmt_value(e.frequency_hz)} Hz" if e.frequency_hz is not None else ""
         out.append({"text": e.text or f"{e.metric} of {e.signal or 'the test'}",
-                    "check": f"{e.metric} ({e.signal or 'test'}) {fmt_expected(e)}"
+                    "check": f"{e.metric} ({e.signal or 'test'}){at} {fmt_expected(e)}"
                     if e.metric else ""})
     return out
 
 
 def expectation_rows(res) -> list[dict]:
-    """The anticipated and actual results with their verdicts."""
+    """The anticipated and actual results with their verdicts, each metric's unit, and for
+    a result not judged or not computed the reason."""
     rows = []
     for e in res.expectations:
+        check = ""
+        if e.metric:
+            check = f"{e.metric} ({e.signal or 'test'})"
+            if e.frequency_hz is not None:
+                check += f" at {fmt_value(e.frequency_hz)} Hz"
         rows.append({
             "text": e.text or "",
-            "check": f"{e.metric} ({e.signal or 'test'})" if e.metric else "",
-            "expected": fmt_expected(e) if e.metric else "–",
-            "actual": fmt_value(e.actual),
-            "unit": e.unit or "",
+            "check": check,
+            "expected": fmt_expected(e) if e.metric else DASH,
+            "actual": fmt_actual(e.metric, e.actual),
+            "unit": "" if e.unit in (None, "yes/no") else e.unit,
             "verdict": e.verdict or "",
             "reason": e.reason or "",
         })
@@ -158,45 +199,54 @@ def computed_rows(test, res) -> tuple[list, list]:
     for sig, f in (figs.step or {}).items():
         if sig not in shown:
             continue
-        step_rows.append([SIGNAL_TEXT.get(sig, sig)] + [fmt_value(getattr(f, k))
-                                                         for k, _, _ in STEP_COLUMNS])
+        step_rows.append([SIGNAL_TEXT.get(sig, sig)] + step_cells(f))
     rows = []
 
-    def add(label, value, unit):
+    def add(label, value, unit, scale=None):
         if value is not None:
-            rows.append((label, fmt_value(value), unit))
+            rows.append((label, fmt_value(value, scale=scale), unit))
 
     if test.disturbance.kind != "load_step":
-        add("PID output immediate jump", figs.pid_immediate_jump_pu, "pu")
+        jump = figs.pid_immediate_jump_pu
+        if jump == 0.0:  # within the resolution: no jump
+            rows.append(("PID output immediate jump", "none", ""))
+        else:
+            add("PID output immediate jump", jump, "pu")
         add("Rate of PID output change (0.5-5 s)", figs.pid_rate_per_s, "pu/s")
     add("Largest gate speed", figs.gate_max_rate_pu_per_s, "pu/s")
     add("Gate delay after the PID output", figs.gate_delay_after_pid_s, "s")
-    add("Power delay after the gate", figs.power_delay_after_gate_s, "s")
+    add("Power delay after the gate (at half change)", figs.power_delay_after_gate_s, "s")
     hammers = figs.water_hammer or {}
     for sig in [k for k in ("TU_pelec", "pmec", "TU_pmec") if k in hammers][:1]:
         wh = hammers[sig]
         if wh.depth_pu:
             rows.append((f"Water hammer on {sig}: depth", fmt_value(wh.depth_pu), "pu"))
             rows.append((f"Water hammer on {sig}: share of the final change",
-                         fmt_value(wh.depth_pct_of_change), "%"))
-            rows.append((f"Water hammer on {sig}: duration", fmt_value(wh.duration_s), "s"))
+                         fmt_value(wh.depth_pct_of_change, 3), "%"))
+            rows.append((f"Water hammer on {sig}: time to its extreme",
+                         fmt_value(wh.time_to_extreme_s, 3), "s"))
+            rows.append((f"Water hammer on {sig}: duration", fmt_value(wh.duration_s, 3), "s"))
+        elif wh.depth_pu == 0.0:
+            rows.append((f"Water hammer on {sig}", "none", ""))
     droop = figs.droop
     if droop is not None and droop.measured_droop_pu is not None:
-        rows.append(("Measured permanent droop", fmt_value(droop.measured_droop_pu), "pu"))
+        rows.append(("Measured permanent droop", fmt_value(droop.measured_droop_pu, scale=0.05),
+                     "pu"))
         rows.append(("Permanent droop setting", fmt_value(droop.setting_pu), "pu"))
-    add("Lowest frequency deviation", figs.freq_min_pu, "pu")
-    add("Highest frequency deviation", figs.freq_max_pu, "pu")
-    add("Final frequency deviation", figs.freq_final_pu, "pu")
+    freq_scale = row_scale(figs.freq_min_pu, figs.freq_max_pu, figs.freq_final_pu)
+    add("Lowest frequency deviation", figs.freq_min_pu, "pu", freq_scale)
+    add("Highest frequency deviation", figs.freq_max_pu, "pu", freq_scale)
+    add("Final frequency deviation", figs.freq_final_pu, "pu", freq_scale)
     if figs.stable is not None:
         rows.append(("Stable", fmt_value(bool(figs.stable)), ""))
     add("Disturbance stopped at a limit", figs.stop_time_s, "s")
     add("Resonance of the electric power", figs.resonance_hz, "Hz")
     for sig, inv in (figs.phase_inversions_hz or {}).items():
         if inv:
-            rows.append((f"Phase inversions of {sig}", ", ".join(fmt_value(x) for x in inv),
+            rows.append((f"Phase inversions of {sig}", ", ".join(fmt_value(x, 3) for x in inv),
                          "Hz"))
     for sig, r in (figs.sinus or {}).items():
         rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: gain at {fmt_value(r.frequency_hz)} Hz",
                      fmt_value(r.gain), "pu/pu"))
-        rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: phase", fmt_value(r.phase_deg), "deg"))
+        rows.append((f"{SIGNAL_TEXT.get(sig, sig)}: phase", fmt_value(r.phase_deg, 3), "deg"))
     return step_rows, rows

@@ -21,7 +21,8 @@ from .governor import diagram_blocks
 def turbine_chapter(plan) -> dict:
     """The chapter's tables and numbers (``turbine`` in the templates)."""
     return {
-        "table": prep.characteristics_table(plan),
+        "table": (table := prep.characteristics_table(plan)),
+        "footnotes": prep.footnotes(table),
         "equations": equations(plan),
         "phi": head_loss_coefficient_pu(plan.unit.head_loss_at_rated_flow_m,
                                         plan.unit.rated_net_head_m),
