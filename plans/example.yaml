@@ -105,22 +105,36 @@ tests:
     disturbance: {kind: frequency_step, amplitude_pu: -0.005}
     start_s: 10
     duration_s: 300
+    # Derivations (tests/plan/test_anticipated.py recomputes each from the plan's values):
+    # - power feedback: in steady state R dP = -df, so dP = 0.005 / 0.05 = 0.10 pu;
+    # - the PID jump: (kp + kd/Td) x 0.005 = (2 + 0.3/0.2) x 0.005 = 0.0175 pu at once, which
+    #   the frequency transducer (Tf = 0.02 s) smooths: the step response of
+    #   C(s)/(1 + Tf s) x 0.005 peaks at 0.0154 pu within the 0.1 s window;
+    # - the gate's speed and the water hammer: the linearised unit at this point
+    #   (campaign.model.linear, servo Kv = 8/s, Tv = 0.05 s, Tw = 1.50 s) gives a largest gate
+    #   speed of 0.061 pu/s over 0.2 s (below the 0.10 pu/s opening limit) and an electric
+    #   power first falling by 0.0295 pu.
     anticipated:
-      - text: Power will increase 10 % in steady state.
+      - text: Power will increase 10 % in steady state (0.005 pu over the 5 % droop).
         metric: steady_state_change
         signal: TU_pelec
         expected: 0.10
         tolerance: 0.005
-      - text: PID output immediate jump of about (kp + kd/Td) x 0.005 pu, smoothed by the frequency transducer (0.016 pu).
+      - text: PID output immediate jump of (kp + kd/Td) x 0.005 pu, smoothed by the frequency transducer (0.0154 pu).
         metric: immediate_jump
         signal: pid_out
-        expected: 0.016
-        tolerance: 0.002
-      - text: Fast gate opening.
-      - text: The power first falls against the gate opening (water hammer).
+        expected: 0.0154
+        tolerance: 0.0015
+      - text: Fast gate opening (0.061 pu/s, within the 0.10 pu/s opening rate limit).
+        metric: rate_of_change
+        signal: gate
+        expected: 0.061
+        tolerance: 0.009
+      - text: The power first falls against the gate opening (water hammer, 0.0295 pu).
         metric: water_hammer_depth
         signal: TU_pelec
-        max: 0.0
+        expected: -0.0295
+        tolerance: 0.006
     recording:
       file: bench/test1.csv
       time_channel: Time
@@ -140,14 +154,44 @@ tests:
     disturbance: {kind: frequency_sweep, start_hz: 0.01, end_hz: 5.0, crest_pu: 0.005, sweep_duration_s: 600}
     start_s: 10
     duration_s: 620
+    # Derivations (tests/plan/test_anticipated.py):
+    # - the PID against the frequency error at 0.05 Hz, in open loop with gate feedback:
+    #   H = C F / (1 + R C S), C = kp + ki/s + kd s/(1 + Td s) = 2.006 - 1.179j,
+    #   F = 1/(1 + 0.02 s), S = Kv/(s (1 + Tv s) + Kv) (the servo, Kv = 8/s, Tv = 0.05 s),
+    #   R = 0.05: |H| = 2.116 pu/pu at -27.5 deg; the gate, H S: 2.116 at -29.8 deg;
+    # - the resonance: the generator's natural frequency on the grid,
+    #   fn = sqrt(Ks w0 / 2H) / 2 pi with Ks = 1/(xq + X) = 1/0.9 on 100 MVA (1.170 pu/rad on
+    #   95 MW), w0 = 377 rad/s, 2H = 6.32 s on 95 MW: 1.33 Hz (damping 10 pu moves it < 1 %).
     anticipated:
-      - text: PID output follows the frequency error with the gain and phase of the PID's frequency response.
-      - text: The gate follows the PID output closely at first, then with reduced gain, phase lag and possible distortion.
-      - text: Electric power follows the gate and shows a resonance near its natural frequency of oscillation.
+      - text: PID output follows the frequency error with the gain of the PID's frequency response (2.116 pu/pu at 0.05 Hz).
+        metric: sweep_gain
+        signal: pid_out
+        frequency_hz: 0.05
+        expected: 2.116
+        tolerance: 0.1
+      - text: ... and its phase (-27.5 deg at 0.05 Hz).
+        metric: sweep_phase_deg
+        signal: pid_out
+        frequency_hz: 0.05
+        expected: -27.5
+        tolerance: 3
+      - text: The gate follows the PID output closely at first (2.116 pu/pu at 0.05 Hz) ...
+        metric: sweep_gain
+        signal: gate
+        frequency_hz: 0.05
+        expected: 2.116
+        tolerance: 0.1
+      - text: ... with the servomotor's small phase lag (-29.8 deg at 0.05 Hz).
+        metric: sweep_phase_deg
+        signal: gate
+        frequency_hz: 0.05
+        expected: -29.8
+        tolerance: 3
+      - text: Electric power follows the gate and shows a resonance near its natural frequency of oscillation (1.33 Hz).
         metric: resonance_hz
         signal: TU_pelec
-        min: 0.5
-        max: 2.5
+        expected: 1.33
+        tolerance: 0.1
     recording:
       file: bench/test2.csv
       time_channel: Time
@@ -162,12 +206,34 @@ tests:
     disturbance: {kind: sinus, frequency_hz: 0.05, crest_pu: 0.005}
     start_s: 10
     duration_s: 210
+    # Derivations: as Test #2's at 0.05 Hz (tests/plan/test_anticipated.py); the electric
+    # power's phase from the linearised unit at this point (campaign.model.linear): -68.6 deg.
     anticipated:
-      - text: PID output follows the frequency error with the PID's gain and phase delay at 0.05 Hz.
+      - text: PID output follows the frequency error with the PID's gain at 0.05 Hz (2.116 pu/pu) ...
         metric: sinus_gain
         signal: pid_out
-        min: 0.0
-      - text: Gate and power follow with a phase lag; the power shows the water hammer.
+        expected: 2.116
+        tolerance: 0.1
+      - text: ... and phase delay (-27.5 deg).
+        metric: sinus_phase_deg
+        signal: pid_out
+        expected: -27.5
+        tolerance: 3
+      - text: The gate follows the PID output (2.116 pu/pu) ...
+        metric: sinus_gain
+        signal: gate
+        expected: 2.116
+        tolerance: 0.1
+      - text: ... with the servomotor's phase lag (-29.8 deg), ...
+        metric: sinus_phase_deg
+        signal: gate
+        expected: -29.8
+        tolerance: 3
+      - text: ... and the power lags further, the water hammer against the gate (-68.6 deg).
+        metric: sinus_phase_deg
+        signal: TU_pelec
+        expected: -68.6
+        tolerance: 5
     recording:
       file: bench/test3.csv
       time_channel: Time
@@ -182,21 +248,34 @@ tests:
     disturbance: {kind: load_step, amplitude_pu: 0.05}
     start_s: 5
     duration_s: 120
+    # Derivations (tests/plan/test_anticipated.py): in steady state the turbine meets the
+    # load less its damping, P(G0 + dG) - P0 = L + D df (D = 1 pu), and the droop with gate
+    # feedback sets df = -R dG (R = 0.05). On the model's characteristics at 61 m gross
+    # head (Equation 10 with the head loss) the power rises 0.786 pu per pu of stroke here, so
+    # df = -R L / (k + R D) = -0.00299 pu and the power changes by L + D df = 0.0470 pu.
     anticipated:
-      - text: Simulated island frequency will decrease.
-        metric: min_value
+      - text: Simulated island frequency will decrease, at least to its final deviation (-0.00299 pu).
+        metric: peak_deviation
         signal: freq_dev
-        max: 0.0
-      - text: Power will increase up to the value determined by the 5 % step.
+        max: -0.00299
+      - text: Power will increase up to the value determined by the 5 % step, less the load's damping (0.0470 pu).
         metric: steady_state_change
         signal: TU_pelec
-        expected: 0.05
-        tolerance: 0.005
+        expected: 0.0470
+        tolerance: 0.003
       - text: The system should be stable.
         metric: stable
         signal: freq_dev
         min: 1
-      - text: Because of gate feedback, the final frequency deviation is the droop times the final gate change.
+      - text: Because of gate feedback, the final frequency deviation is the droop times the final gate change ...
+        metric: droop_pu
+        expected: 0.05
+        tolerance: 0.0025
+      - text: ... -0.00299 pu.
+        metric: final_value
+        signal: freq_dev
+        expected: -0.00299
+        tolerance: 0.0003
     recording:
       file: bench/test4.cfg
       channels: &closed_loop_channels
@@ -218,13 +297,35 @@ tests:
     disturbance: {kind: load_step, amplitude_pu: 0.05}
     start_s: 5
     duration_s: 120
+    # Derivations (tests/plan/test_anticipated.py): in steady state the turbine meets the
+    # load less its damping, P(G0 + dG) - P0 = L + D df (D = 1 pu), and the droop with gate
+    # feedback sets df = -R dG (R = 0.05). On the model's characteristics at 66 m gross
+    # head (Equation 10 with the head loss) the power rises 1.18 pu per pu of stroke here, so
+    # df = -R L / (k + R D) = -0.00203 pu and the power changes by L + D df = 0.0480 pu.
     anticipated:
-      - text: The simulated frequency will decrease; the electric power is modulated by the PSS.
-      - text: The gate will open; power increases up to the value determined by the 5 % step.
+      - text: The simulated frequency will decrease, at least to its final deviation (-0.00203 pu).
+        metric: peak_deviation
+        signal: freq_dev
+        max: -0.00203
+      - text: The electric power is modulated by the PSS.
+      - text: The gate will open; power increases up to the value determined by the 5 % step, less the load's damping (0.0480 pu).
+        metric: steady_state_change
+        signal: TU_pelec
+        expected: 0.0480
+        tolerance: 0.003
       - text: The system should stabilize.
         metric: stable
         signal: freq_dev
         min: 1
+      - text: The final frequency deviation is the droop times the final gate change ...
+        metric: droop_pu
+        expected: 0.05
+        tolerance: 0.0025
+      - text: ... -0.00203 pu.
+        metric: final_value
+        signal: freq_dev
+        expected: -0.00203
+        tolerance: 0.0003
     recording:
       file: bench/test5.csv
       time_channel: Time
@@ -241,11 +342,34 @@ tests:
     disturbance: {kind: load_step, amplitude_pu: 0.05}
     start_s: 5
     duration_s: 120
+    # Derivations (tests/plan/test_anticipated.py): in steady state the turbine meets the
+    # load less its damping, P(G0 + dG) - P0 = L + D df (D = 1 pu), and the droop with gate
+    # feedback sets df = -R dG (R = 0.05). On the model's characteristics at 66 m gross
+    # head (Equation 10 with the head loss) the power rises 1.18 pu per pu of stroke here, so
+    # df = -R L / (k + R D) = -0.00203 pu and the power changes by L + D df = 0.0480 pu.
     anticipated:
-      - text: As test 5, without the PSS's voltage modulation.
+      - text: As test 5, without the PSS's voltage modulation; stable.
         metric: stable
         signal: freq_dev
         min: 1
+      - text: The frequency dips at least to its final deviation (-0.00203 pu).
+        metric: peak_deviation
+        signal: freq_dev
+        max: -0.00203
+      - text: Power increases by the 5 % step less the load's damping (0.0480 pu).
+        metric: steady_state_change
+        signal: TU_pelec
+        expected: 0.0480
+        tolerance: 0.003
+      - text: The final frequency deviation is the droop times the final gate change ...
+        metric: droop_pu
+        expected: 0.05
+        tolerance: 0.0025
+      - text: ... -0.00203 pu.
+        metric: final_value
+        signal: freq_dev
+        expected: -0.00203
+        tolerance: 0.0003
     recording:
       file: bench/test6.csv
       time_channel: Time
@@ -259,6 +383,7 @@ tests:
     operating_point: {power_mw: 75, stroke_pct: 73}
     disturbance: {kind: frequency_step, amplitude_pu: 0.005}
     duration_s: 300
+    # power feedback: dP = -df / R = -0.005 / 0.05 = -0.10 pu (tests/plan/test_anticipated.py)
     anticipated:
       - text: Power will decrease 10 % in steady state.
         metric: steady_state_change
@@ -274,8 +399,10 @@ tests:
     operating_point: {power_mw: 75, stroke_pct: 73}
     disturbance: {kind: frequency_step, amplitude_pu: 0.001}
     duration_s: 300
+    # power feedback: dP = -df / R = -0.001 / 0.05 = -0.02 pu
     anticipated:
-      - metric: steady_state_change
+      - text: Power will decrease 2 % in steady state.
+        metric: steady_state_change
         signal: TU_pelec
         expected: -0.02
         tolerance: 0.002
@@ -288,8 +415,10 @@ tests:
     operating_point: {power_mw: 75, stroke_pct: 73}
     disturbance: {kind: frequency_step, amplitude_pu: -0.001}
     duration_s: 300
+    # power feedback: dP = -df / R = 0.001 / 0.05 = 0.02 pu
     anticipated:
-      - metric: steady_state_change
+      - text: Power will increase 2 % in steady state.
+        metric: steady_state_change
         signal: TU_pelec
         expected: 0.02
         tolerance: 0.002
@@ -302,6 +431,7 @@ tests:
     operating_point: {power_mw: 75}
     disturbance: {kind: frequency_ramp, rate_pu_per_s: 0.0005, ramp_duration_s: 10}
     duration_s: 300
+    # gate feedback: dG = -df / R = -(0.0005 pu/s x 10 s) / 0.05 = -0.10 pu
     anticipated:
       - text: The gate closes by the droop's share of the 0.005 pu ramp (0.1 pu).
         metric: steady_state_change
@@ -317,8 +447,10 @@ tests:
     operating_point: {power_mw: 75}
     disturbance: {kind: frequency_ramp, rate_pu_per_s: -0.0005, ramp_duration_s: 10}
     duration_s: 300
+    # gate feedback: dG = -df / R = (0.0005 pu/s x 10 s) / 0.05 = 0.10 pu
     anticipated:
-      - metric: steady_state_change
+      - text: The gate opens by the droop's share of the -0.005 pu ramp (0.1 pu).
+        metric: steady_state_change
         signal: gate
         expected: 0.10
         tolerance: 0.005
@@ -330,11 +462,15 @@ tests:
     operating_point: {power_mw: 75}
     disturbance: {kind: gate_ramp, rate_pu_per_s: 0.01, ramp_duration_s: 5}
     duration_s: 60
+    # The linearised turbine at this point (campaign.model.linear.turbine_tf, Tw = 1.50 s),
+    # the generator on the grid and the bench's power filter, driven by the 0.01 pu/s ramp:
+    # the electric power first falls by 0.0072 pu (tests/plan/test_anticipated.py).
     anticipated:
-      - text: The power first dips, then follows the gate with a delay (water hammer).
+      - text: The power first dips (0.0072 pu), then follows the gate with a delay (water hammer).
         metric: water_hammer_depth
         signal: TU_pelec
-        max: 0.0
+        expected: -0.0072
+        tolerance: 0.0015
 
   - number: 13
     title: Closing gate-control ramp
@@ -352,6 +488,18 @@ tests:
     disturbance: {kind: load_step, amplitude_pu: 0.01}
     start_s: 5
     duration_s: 120
+    # gate feedback (the governor's): df = -R L / (k + R D) on the model's characteristics,
+    # as Test #4 (tests/plan/test_anticipated.py)
+    anticipated:
+      - text: The final frequency deviation is the droop times the final gate change ...
+        metric: droop_pu
+        expected: 0.05
+        tolerance: 0.0025
+      - text: ... -0.000552 pu.
+        metric: final_value
+        signal: freq_dev
+        expected: -0.000552
+        tolerance: 0.0001
 
   - number: 15
     title: Load step -1 %, gate feedback
@@ -361,6 +509,18 @@ tests:
     disturbance: {kind: load_step, amplitude_pu: -0.01}
     start_s: 5
     duration_s: 120
+    # gate feedback (the governor's): df = -R L / (k + R D) on the model's characteristics,
+    # as Test #4 (tests/plan/test_anticipated.py)
+    anticipated:
+      - text: The final frequency deviation is the droop times the final gate change ...
+        metric: droop_pu
+        expected: 0.05
+        tolerance: 0.0025
+      - text: ... 0.000533 pu.
+        metric: final_value
+        signal: freq_dev
+        expected: 0.000533
+        tolerance: 0.0001
 
   - number: 16
     title: Load step -5 %, gate feedback
@@ -370,3 +530,15 @@ tests:
     disturbance: {kind: load_step, amplitude_pu: -0.05}
     start_s: 5
     duration_s: 120
+    # gate feedback (the governor's): df = -R L / (k + R D) on the model's characteristics,
+    # as Test #4 (tests/plan/test_anticipated.py)
+    anticipated:
+      - text: The final frequency deviation is the droop times the final gate change ...
+        metric: droop_pu
+        expected: 0.05
+        tolerance: 0.0025
+      - text: ... 0.00251 pu.
+        metric: final_value
+        signal: freq_dev
+        expected: 0.00251
+        tolerance: 0.000251
