@@ -302,12 +302,17 @@ tests:
     # feedback sets df = -R dG (R = 0.05). On the model's characteristics at 66 m gross
     # head (Equation 10 with the head loss) the power rises 1.18 pu per pu of stroke here, so
     # df = -R L / (k + R D) = -0.00203 pu and the power changes by L + D df = 0.0480 pu.
+    # The PSS sees the speed dip at least that deep, passes it through its washout (10 s)
+    # and lead-lag (gain 1 to 2): its output falls by at least Kpss x 0.00203 = 0.0122 pu.
     anticipated:
       - text: The simulated frequency will decrease, at least to its final deviation (-0.00203 pu).
         metric: peak_deviation
         signal: freq_dev
         max: -0.00203
-      - text: The electric power is modulated by the PSS.
+      - text: The electric power is modulated by the PSS; its output moves by at least Kpss x the final frequency deviation (6 x 0.00203 = 0.0122 pu).
+        metric: min_value
+        signal: pss_dv
+        max: -0.0122
       - text: The gate will open; power increases up to the value determined by the 5 % step, less the load's damping (0.0480 pu).
         metric: steady_state_change
         signal: TU_pelec

@@ -90,4 +90,4 @@ def test_the_example_bench_recordings_give_the_methodology_results(tmp_path):
     assert t4["figures"]["stable"] is True  # Test #4: stable closed loop
     droop = t4["figures"]["droop"]
     assert droop["measured_droop_pu"] == pytest.approx(0.05, rel=0.05)  # droop-consistent
-    assert all(e["verdict"] in ("pass", "not judged") for e in t1["expectations"] + t4["expectations"])
+    assert all(e["verdict"] == "pass" for e in t1["expectations"] + t4["expectations"])

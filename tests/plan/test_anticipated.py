@@ -147,6 +147,12 @@ def test_closed_loop_final_frequency_is_the_droop_times_the_gate_change(plan, nu
         check(expected(plan, number, "peak_deviation", "freq_dev"), df)  # dips at least so far
 
 
+def test_the_pss_output_moves_by_at_least_its_gain_times_the_frequency_deviation(plan):
+    df, _ = closed_loop_final(plan, 5)
+    gain = sum(b.gain_pu for b in plan.pss.bands)
+    check(expected(plan, 5, "min_value", "pss_dv"), -gain * abs(df))
+
+
 # ----------------------------------------------------------------- the unit's dynamics
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from campaign.analysis.results import METRICS, analyse_test
-from campaign.analysis.scope import METRIC_SCOPE, families
+from campaign.analysis.scope import AT_FREQUENCY, METRIC_SCOPE, families
 from campaign.plan import SIGNALS, load_plan, schema
 from campaign.plan.schema import LoadStep
 from campaign.simulator import simulate
@@ -35,7 +35,8 @@ def analyses():
     out.append(plan.test(4).model_copy(update={
         "disturbance": LoadStep(kind="load_step", amplitude_pu=0.5), "duration_s": 30.0}))
     every = [schema.Expectation.model_construct(  # each (metric, signal), unchecked
-        metric=m, signal=sig, expected=None, tolerance=None, min=-1e9, max=None, text=None)
+        metric=m, signal=sig, expected=None, tolerance=None, min=-1e9, max=None, text=None,
+        frequency_hz=0.05 if m in AT_FREQUENCY else None)
         for m in METRICS for sig in (None, *SIGNALS)]
     results = []
     for test in out:

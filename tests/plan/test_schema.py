@@ -289,8 +289,9 @@ def test_plan_cross_checks():
     with pytest.raises(PlanError, match=r"tests\[11\]\.anticipated\[0\]\.metric: droop_pu is "
                        r"computed on step, frequency-ramp, load-step and file tests only, and test "
                        r"#12 is a open_loop gate_ramp test"):
-        _plan_with("        metric: water_hammer_depth\n        signal: TU_pelec\n        max: 0.0\n"
-                   "\n  - number: 13", "        metric: droop_pu\n        max: 0.0\n\n  - number: 13")
+        _plan_with("        metric: water_hammer_depth\n        signal: TU_pelec\n"
+                   "        expected: -0.0072\n        tolerance: 0.0015\n\n  - number: 13",
+                   "        metric: droop_pu\n        max: 0.0\n\n  - number: 13")
     with pytest.raises(PlanError, match=r"tests\[0\]\.duration_s: test #1: 300 s at "
                        r"simulation\.step_s 1e-05 s is 3e\+07 steps; expected at most 20,000,000"):
         _plan_with("simulation:\n  step_s: 0.001\n", "simulation:\n  step_s: 0.00001\n")

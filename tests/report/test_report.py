@@ -9,7 +9,10 @@ import pytest
 
 from campaign.errors import RunError
 from campaign.plan import load_plan
+from campaign.analysis.records import StepRecord
 from campaign.report import fmt_value, render_report
+from campaign.report.chapters.tests import step_cells
+from campaign.report.formatting import fmt_actual
 
 CHAPTERS = ["Introduction", "Validating models", "Preparation before tests",
             "Hydraulic turbine model", "Speed governor model", "Tests", "Recommendations",
@@ -97,16 +100,40 @@ def test_actual_results_tables_carry_the_numbers_of_results_json(trimmed_report)
     for number, res in results["tests"].items():
         for e in res["expectations"]:
             if e["actual"] is not None:
-                assert fmt_value(e["actual"]) in text, (number, e["metric"])
+                assert fmt_actual(e["metric"], e["actual"]) in text, (number, e["metric"])
                 checked += 1
+            else:  # not judged or not computed: the report says why
+                assert e["reason"] and norm(e["reason"])[:40] in text, (number, e)
         wh = (res["figures"].get("water_hammer") or {}).get("TU_pelec")
         if wh and wh["depth_pu"]:
             assert fmt_value(wh["depth_pu"]) in text
         for sig, step in (res["figures"].get("step") or {}).items():
             if sig in ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec"):
-                assert fmt_value(step["change"]) in text, (number, sig)
+                change = step_cells(StepRecord.model_validate(step))[2]
+                assert change in text, (number, sig)
     assert checked >= 5
     assert "pass" in text
+    assert "signal unit" not in text and "not judged" not in text  # the example judges all
+
+
+def test_no_number_in_the_report_is_float_noise(trimmed_report):
+    # the issue's "-4.311e-16 pu", "-0.0000 pu", "2.22e-13 %" and "587 %" overshoots
+    text = norm(" ".join(trimmed_report["pages"]))
+    assert not re.search(r"\d e-1[0-9]|\de-1[0-9]", text)
+    assert not re.search(r"[-−+]0\.0000\b", text)
+    overshoots = [float(x) for x in re.findall(r"\b(\d+(?:\.\d+)?) %", text)]
+    assert overshoots  # and none of the load steps' frequency reads hundreds of per cent
+    results = json.loads((trimmed_report["run"] / "results.json").read_text())
+    for res in results["tests"].values():
+        for step in (res["figures"].get("step") or {}).values():
+            assert step["overshoot_pct"] is None or step["overshoot_pct"] < 100
+
+
+def test_values_below_no_load_are_flagged(trimmed_report):
+    text = norm(" ".join(trimmed_report["pages"]))
+    # Table 1's 10 % and 20 % strokes give a negative power on the plan's polynomials
+    assert re.search(r"10\.0 -15\.2† -0\.089† -15\.73† -0\.166†", text)
+    assert "† below no-load" in text
 
 
 def test_a_preparation_item_is_flagged(trimmed_report):
