@@ -8,6 +8,7 @@ import re
 import pytest
 
 from campaign.analysis.records import StepRecord
+from campaign.plan.schema import Expectation
 from campaign.report.chapters.tests import step_cells
 from campaign.report.formatting import (
     DASH,
@@ -17,7 +18,6 @@ from campaign.report.formatting import (
     fmt_value,
     row_scale,
 )
-from campaign.plan.schema import Expectation
 
 NOISE = re.compile(r"e-1[0-9]|-0\.0+\b|^-0$")
 """What float noise looks like once printed (the issue's ``-4.311e-16``, ``-0.0000``)."""

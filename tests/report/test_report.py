@@ -7,9 +7,9 @@ import re
 
 import pytest
 
+from campaign.analysis.records import StepRecord
 from campaign.errors import RunError
 from campaign.plan import load_plan
-from campaign.analysis.records import StepRecord
 from campaign.report import fmt_value, render_report
 from campaign.report.chapters.tests import step_cells
 from campaign.report.formatting import fmt_actual
