@@ -82,7 +82,7 @@ def demo(workdir):
 def run_identifiers(folder) -> tuple[set[str], list[str]]:
     """The identifiers a run's table may print, and its metric(signal) labels."""
     results = json.loads((folder / "results.json").read_text())
-    labels = [f"{e['metric']}({e['signal']})" for r in results["tests"].values()
+    labels = [f"{e['metric']}({e['signal'] or ''})" for r in results["tests"].values()
               for e in r["expectations"] if e.get("metric")]
     return identifiers(json.dumps(results), folder), labels
 
