@@ -205,3 +205,9 @@ def test_test_12_water_hammer_of_the_gate_ramp_on_the_linearised_turbine(plan):
     ramp = d.rate_pu_per_s * np.clip(t, 0, d.ramp_duration_s)
     _, p, _ = signal.lsim((num, den), ramp, t)
     check(expected(plan, 12, "water_hammer_depth", "TU_pelec"), float(p.min()))
+
+
+def test_every_anticipated_result_of_the_example_is_checkable(plan):
+    # no free text left for the report to list as "not judged"
+    free = [(t.number, e.text) for t in plan.tests for e in t.anticipated if e.metric is None]
+    assert free == []
