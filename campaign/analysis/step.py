@@ -1,9 +1,18 @@
 """Step-response figures, the water hammer and the droop check (methodology, Tests #1 and #4).
 
-All figures are measured on the unfiltered signals. The level before the disturbance is the
+The figures are measured on the unfiltered signals, but for two on a noisy trace (a bench
+recording): the settling time and the end of the water hammer look for the last sample
+outside a band or the first beyond a level, which noise meets by chance, and are found on
+the trace averaged over 0.2 s (:func:`smoothed`). The level before the disturbance is the
 mean over the pre-disturbance window, the final level the mean over the last seconds, and
 "movement" means leaving the pre-disturbance level by more than the noise (a multiple of
 the pre-disturbance standard deviation, with a floor relative to the step).
+
+The figures mean what a test engineer means by them: the overshoot is relative to the final
+change, for a response that goes to a new level, and an excursion (a dip that recovers) is
+given by its peak deviation instead (:func:`step_figures`); a response settles only when it
+stays in its band :data:`SETTLING_HOLD_S` before the record ends; a delay is never negative
+(:func:`delay_after_s`); a jump within the resolution is none (:func:`immediate_jump`).
 """
 
 from __future__ import annotations
