@@ -377,6 +377,9 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
                         for n in (skipped or [])],
             "reports": [],
         }
-        (tmp / rf.MANIFEST).write_text(json.dumps(manifest, indent=2, default=str) + "\n")
+        from .results_io import plain, rounded  # numbers as results.json holds them
+
+        (tmp / rf.MANIFEST).write_text(json.dumps(rounded(plain(manifest)), indent=2,
+                                                  default=str) + "\n")
 
     rf.create_folder(folder, write)

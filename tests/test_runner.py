@@ -87,7 +87,7 @@ def test_manifest_initial_conditions_are_the_computed_ones(run):
     for number, planned_pct in ((1, 73.0), (4, 79.0)):
         ic, _ = initial_conditions(plan, plan.test(number))
         got = entries[number]["initial_conditions"]["model"]
-        assert_allclose(got["stroke_pu"], ic.stroke_pu, rtol=1e-12)
+        assert_allclose(got["stroke_pu"], ic.stroke_pu, rtol=1e-8)  # 9 significant digits
         assert 0.0 < got["stroke_pu"] < 1.0
         assert got["stroke_pct_planned"] == planned_pct
         assert_allclose(got["power_mw"], plan.test(number).operating_point.power_mw, rtol=1e-9)
@@ -186,3 +186,13 @@ def test_only_the_chosen_tests(tmp_path):
     summary = run_plan(short_plan(tmp_path), out=tmp_path / "out", tests=[4])
     assert list(summary.results) == [4]
     assert sorted(p.name for p in (tmp_path / "out" / "tests").iterdir()) == ["4"]
+
+
+def test_manifest_numbers_are_rounded(run):
+    # the model's initial power was written 74.99999999999994 MW
+    _, _, manifest, _ = run
+    text = json.dumps(manifest)
+    assert not re.search(r"\d\.\d{12,}", text), re.search(r"\d\.\d{12,}", text)
+    powers = [t["initial_conditions"]["model"]["power_mw"] for t in manifest["tests"]
+              if (t.get("initial_conditions") or {}).get("model")]
+    assert powers and all(p == round(p, 6) for p in powers)
