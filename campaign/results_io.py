@@ -10,9 +10,12 @@ What the JSON holds, and what a record holds in memory:
 * a number that is not finite (a figure that could not be computed: NaN) is ``null`` in the
   file and None in the record, whether the record was just computed or read back;
 * numpy scalars and arrays are plain numbers and lists;
-* a number is written with :data:`SIGNIFICANT_DIGITS` significant digits, and float noise
-  (below :data:`NOISE_ABS`) as 0: ``75.0``, not ``74.99999999999994`` (in memory a record
-  keeps every digit; the traces' CSV files are not written here and keep theirs);
+* the analysis' results (a record whose class sets ``round_on_write``: ``results.json``, a
+  run's ``--json``) have their numbers written with :data:`SIGNIFICANT_DIGITS` significant
+  digits, and float noise (below :data:`NOISE_ABS`) as 0: ``75.0``, not
+  ``74.99999999999994`` (in memory a record keeps every digit; the traces' CSV files are
+  not written here and keep theirs; the validation's records, whose fitted values a
+  written plan repeats, keep every digit);
 * a key that an earlier version of campaign wrote under another name is read under that
   name too (the field's ``validation_alias``); a key no record knows is ignored.
 
@@ -26,7 +29,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import TypeVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
@@ -86,6 +89,9 @@ class Record(BaseModel):
 
     model_config = ConfigDict(extra="ignore", from_attributes=True, frozen=True)
 
+    round_on_write: ClassVar[bool] = False
+    """Whether :func:`to_json` writes the record's numbers :func:`rounded`."""
+
     @field_validator("*", mode="before")
     @classmethod
     def _plain(cls, value):
@@ -97,8 +103,10 @@ R = TypeVar("R", bound=Record)
 
 def to_json(record: Record) -> dict:
     """The JSON object of a record: the keys that were set, ``null`` for what was not
-    computed, the numbers :func:`rounded`."""
-    return rounded(record.model_dump(mode="json", exclude_unset=True))
+    computed, the numbers :func:`rounded` if the record's class says so
+    (``round_on_write``)."""
+    data = record.model_dump(mode="json", exclude_unset=True)
+    return rounded(data) if record.round_on_write else data
 
 
 def from_json(cls: type[R], data) -> R:
@@ -122,7 +130,8 @@ def from_json(cls: type[R], data) -> R:
 
 def dumps(data: Record | dict) -> str:
     """The text of a results file: a record's (or a JSON object's) JSON, indented."""
-    data = to_json(data) if isinstance(data, Record) else rounded(plain(data))
+    if isinstance(data, Record):
+        data = to_json(data)
     return json.dumps(data, indent=1) + "\n"
 
 

@@ -35,7 +35,6 @@ from campaign.cli import app, plan_summary
 from campaign.errors import PlanError
 from campaign.plan import load_plan
 from campaign.report import ReportOutput
-from campaign.results_io import dumps
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -276,8 +275,8 @@ def test_demo_json_is_the_library_result(run_folder, tmp_path, monkeypatch):
     result = invoke("demo", "--json")
     assert result.exit_code == 0, result.output
     printed = json.loads(result.stdout)
-    assert printed == json.loads(dumps(campaign.cli.demo_json(demo)))
-    assert printed["runs"]["sim"] == json.loads(dumps(campaign.cli.run_json(summary)))
+    assert printed == json.loads(json.dumps(campaign.cli.demo_json(demo)))
+    assert printed["runs"]["sim"] == json.loads(json.dumps(campaign.cli.run_json(summary)))
     assert printed["reports"]["sim"]["pages"] == 9
     assert printed["reports"]["sim"]["pdf"] == str(tmp_path / "sim" / "report.pdf")
 
@@ -357,7 +356,7 @@ def test_validate_json_equals_the_library_call(bench_run, monkeypatch):
     monkeypatch.setattr(campaign.validation.validate, "validate_run", validate_run)
     result = invoke("validate", bench_run, "--json")
     assert result.exit_code == 0, result.output
-    assert json.loads(result.stdout) == json.loads(dumps(returned[0]))
+    assert json.loads(result.stdout) == json.loads(json.dumps(returned[0]))
     assert json.loads(result.stdout) == json.loads((bench_run / "validation.json").read_text())
     stages = assert_protocol(calls)
     assert stages[:3] == ["Loading campaign", "Reading the run", "Diagnosis: the plan's model"]
@@ -383,8 +382,8 @@ def test_report_json_equals_the_library_call(run_folder, monkeypatch):
     result = invoke("report", out, "--out", out / "r.pdf", "--json")
     assert result.exit_code == 0, result.output
     printed = json.loads(result.stdout)
-    assert printed == json.loads(dumps({k: str(v) if isinstance(v, Path) else v
-                                        for k, v in dataclasses.asdict(returned[0]).items()}))
+    assert printed == {k: str(v) if isinstance(v, Path) else v
+                       for k, v in dataclasses.asdict(returned[0]).items()}
     assert printed["pdf"] == str(out / "r.pdf") and (out / "r.pdf").is_file()
     assert assert_protocol(calls) == ["Loading campaign", "Reading the run", "Analysis", "HTML",
                                       "Figures", "Layout", "Writing the PDF"]
@@ -404,7 +403,7 @@ def test_planning_json_equals_the_library_call(tmp_path, monkeypatch):
     assert result.exit_code == 0, result.output
     printed = json.loads(result.stdout)
     assert printed["pdf"] == str(tmp_path / "p.pdf") and printed["pages"] == returned[0].pages
-    assert printed["seconds"] == pytest.approx(returned[0].seconds, rel=1e-8)  # 9 digits
+    assert printed["seconds"] == returned[0].seconds
 
 
 # ----------------------------------------------------------------- --help, --version

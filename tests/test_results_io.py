@@ -144,6 +144,6 @@ def test_numbers_are_written_to_nine_significant_digits_and_noise_as_zero():
     written = to_json(figures)["levels"]["gate"]
     assert written == {"initial": 75.0, "final": 0.0, "noise_std": 0.0123456789}
     assert "74.99999" not in dumps(figures) and "e-16" not in dumps(figures)
-    # a plain dict (a command's --json) is rounded the same way; in memory nothing changes
-    assert dumps({"x": [0.1 + 0.2, np.float64(1e-17)]}) == '{\n "x": [\n  0.3,\n  0.0\n ]\n}\n'
-    assert figures.levels["gate"].initial == 74.99999999999994
+    assert figures.levels["gate"].initial == 74.99999999999994  # in memory, every digit
+    # the validation's records keep every digit: a written plan repeats their fitted values
+    assert not Validation.round_on_write and TestResult.round_on_write

@@ -102,6 +102,8 @@ class Figures(Record):
     Dicts are by signal name (``gate``, ``TU_pelec``...).
     """
 
+    round_on_write = True  # results.json: 9 significant digits (results_io.rounded)
+
     levels: dict[str, LevelsRecord] = {}
     """Every signal's levels before the disturbance and at the end [signal unit]."""
     # the step family (frequency steps and ramps, gate ramps, load steps, file disturbances)
@@ -184,6 +186,8 @@ class TestResult(Record):
     """One test's actual results: its figures, the verdicts of its anticipated results and
     the analysis' observations (sentences for the report's discussion)."""
 
+    round_on_write = True  # results.json: 9 significant digits (results_io.rounded)
+
     __test__ = False  # not a pytest class
 
     number: int
@@ -255,6 +259,8 @@ class Characteristics(Record):
 class RunResults(Record):
     """``results.json``: where the traces came from (``sim`` or ``bench``), each test's
     results by number, and the plan's characteristics."""
+
+    round_on_write = True  # results.json: 9 significant digits (results_io.rounded)
 
     source: str
     tests: dict[int, TestResult]

@@ -134,8 +134,4 @@ def _report_json(result) -> dict:
 
 
 def _emit_json(data) -> None:
-    """A command's ``--json``: its numbers as a results file writes them (9 significant
-    digits, float noise as 0: :func:`campaign.results_io.rounded`)."""
-    from ..results_io import plain, rounded
-
-    typer.echo(json.dumps(rounded(plain(data)), indent=1))
+    typer.echo(json.dumps(data, indent=1))

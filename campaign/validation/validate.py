@@ -19,7 +19,7 @@ from ..analysis.results import analyse_test
 from ..errors import CampaignError
 from ..plan.schema import Plan
 from ..progress import Progress, no_progress
-from ..results_io import dumps, rounded, to_json
+from ..results_io import dumps, to_json
 from ..run_folder import (
     VALIDATION,
     keep_earlier_validation,
@@ -318,8 +318,7 @@ def write_extended_plan(original: Path, extended: Plan, out: str | Path) -> None
     """Write the plan with the fitted extensions, keeping every other value of the original."""
     out = Path(out)
     data = yaml.safe_load(Path(original).read_text())
-    # the fitted values as validation.json holds them (results_io.rounded: 9 digits)
-    new = rounded(extended.model_dump(mode="json", exclude_none=True))
+    new = extended.model_dump(mode="json", exclude_none=True)
     for section in ("extensions", "unit", "servo", "governor", "grid"):
         if section in new:
             merged = dict(data.get(section) or {})
