@@ -35,6 +35,7 @@ from campaign.cli import app, plan_summary
 from campaign.errors import PlanError
 from campaign.plan import load_plan
 from campaign.report import ReportOutput
+from campaign.results_io import rounded
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -113,8 +114,9 @@ def test_plan_warns_of_a_planned_stroke_far_from_the_models():
 def test_plan_json_equals_the_library_call():
     result = invoke("plan", EXAMPLE, "--json")
     assert result.exit_code == 0, result.output
-    assert json.loads(result.stdout) == json.loads(json.dumps(plan_summary(EXAMPLE)))
+    assert json.loads(result.stdout) == json.loads(json.dumps(rounded(plan_summary(EXAMPLE))))
     assert result.stderr == ""
+    assert "99999999" not in result.stdout and not re.search(r"e-1\d", result.stdout)
 
 
 def test_plan_summary_content():

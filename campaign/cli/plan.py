@@ -197,7 +197,9 @@ def plan_cmd(
                 _bullets(console, Text("warning:", style="yellow"), list(result.warnings))
             return
         summary = plan_summary(plan)
-        if as_json:
-            typer.echo(json.dumps(summary, indent=2))
+        if as_json:  # its numbers as a results file writes them (no float noise)
+            from ..results_io import rounded
+
+            typer.echo(json.dumps(rounded(summary), indent=2))
         else:
             render_plan(summary, console)

@@ -183,8 +183,14 @@ def figures_of_test(figures: FigureList, run, test, res, trace, numbers,
             if gdt is not None:
                 marks.append((start + gdt, f"gate moves ({start + gdt:.2f} s)"))
             delay = res.figures.power_delay_after_gate_s
-            if delay is not None and gdt is not None:
-                marks.append((start + gdt + delay, f"power follows (+{delay:.2f} s)"))
+            if delay is not None:  # the delay is between the two half changes (analysis.step)
+                from ...analysis.step import half_change_time_s
+
+                half = half_change_time_s(t, s["gate"], start)
+                if half == half:
+                    marks.append((start + half, "gate at half its change"))
+                    marks.append((start + half + delay,
+                                  f"power at half its change (+{delay:.2f} s)"))
             job = figures.stacked_time_plot(
                 f"fig-t{n}-gate-power",
                 f"Test #{n}. Gate servomotor stroke and power: the delay between them"
