@@ -54,10 +54,13 @@ MODEL_COLORS = {
     "plan": "#111111",       # the plan's model: black, dashed
     "extended": "#d1007a",   # the extended model: magenta, dash-dot
     "classical": "#8a8a8a",  # the classical model: grey, dotted
+    "validated": "#111111",  # the validated model (Exported model chapter): black, dashed
+    "standard": "#0096c7",   # the exported standard model: cyan, dash-dot
 }
 """One colour per model; no signal uses them."""
 
-MODEL_DASHES = {"plan": "--", "extended": "-.", "classical": ":"}
+MODEL_DASHES = {"plan": "--", "extended": "-.", "classical": ":", "validated": "--",
+                "standard": "-."}
 """One dash per model."""
 
 RAW_ALPHA = 0.3

@@ -13,18 +13,13 @@ from __future__ import annotations
 import json
 
 from ..formatting import fmt_fixed
-from ..style import COLORS
-from .figure_list import FigureList
-from .figure_list import series as _s
+from .figure_list import FigureList, axis_of
 from .words import FREQ_LABEL, POWER_LABEL, SIGNAL_TEXT, STROKE_LABEL
 
 PROGRAM_WORDS = {"psse": "PSS/E", "pslf": "PSLF", "cim": "CIM"}
 SIGNALS = (("freq_dev", "frequency deviation", FREQ_LABEL),
            ("gate", "gate servomotor stroke", STROKE_LABEL),
            ("TU_pelec", "electric power TU_pelec", POWER_LABEL))
-CURVES = (("Test", "measured", COLORS["test"], "-", 1.3),
-          ("Validated model", "validated", COLORS["model"], "--", None),
-          ("Standard model", "standard", COLORS["classical"], "-.", None))
 
 
 def _pct(x) -> str:
@@ -102,8 +97,13 @@ def exported_chapter(run, figures: FigureList) -> dict | None:
 
 
 def _figures(run, folder, e: dict, figures: FigureList) -> list:
-    """Each test's overlays: test, validated model, standard model."""
+    """Each test's overlays: the test (filtered as the methodology filters it, the raw record
+    light behind), the validated model and the standard model, with the residuals beneath;
+    the gate as its change from the initial stroke; a sweep's over the whole record."""
+    import numpy as np
     import pandas as pd
+
+    from .test_figures import filter_words, model_series, record_overlay, test_filter
 
     out = []
     for n_text, by_sig in e["tests"].items():
@@ -114,19 +114,27 @@ def _figures(run, folder, e: dict, figures: FigureList) -> list:
         table = pd.read_csv(path)
         t = table["time_s"].to_numpy()
         test = run.plan.test(n)
-        for sig, what, ylabel in SIGNALS:
-            if sig not in by_sig:
+        filt = test_filter(test, 1.0 / float(np.median(np.diff(t))))
+        window = (0.0, float(t[-1])) if test.mode == "closed_loop" else (
+            max(0.0, test.start_s - 5.0), float(min(t[-1], test.start_s + 60.0)))
+        if test.disturbance.kind in ("frequency_sweep", "sinus"):
+            window = (0.0, float(t[-1]))
+        for sig, what, _ in SIGNALS:
+            if sig not in by_sig or f"{sig}_measured_pu" not in table.columns:
                 continue
-            series = [_s(label, t, table[f"{sig}_{key}_pu"].to_numpy(dtype=float), color,
-                         dash, width)
-                      for label, key, color, dash, width in CURVES
+            models = [model_series(key, label, t, table[f"{sig}_{key}_pu"].to_numpy(float))
+                      for label, key in (("Validated model", "validated"),
+                                         (f"{e['model']}", "standard"))
                       if f"{sig}_{key}_pu" in table.columns]
-            window = (0.0, float(t[-1])) if test.mode == "closed_loop" else (
-                max(0.0, test.start_s - 5.0), float(min(t[-1], test.start_s + 60.0)))
-            if test.disturbance.kind in ("frequency_sweep", "sinus"):
-                window = (0.0, float(t[-1]))
-            out.append(figures.time_plot(
+            measured = table[f"{sig}_measured_pu"].to_numpy(float)
+            o = record_overlay(sig, "Test", t, measured, models, filt)
+            gate = sig == "gate"
+            axis = (axis_of("gate", run.plan.unit, change=True, quantity="Gate stroke")
+                    if gate else axis_of(sig, run.plan.unit, measured))
+            out.append(figures.overlay_plot(
                 f"fig-exp-t{n}-{sig.lower()}",
-                f"Test #{n}. Test, validated model and {e['model']}: {what}",
-                series, ylabel, start_s=test.start_s, window=window))
+                f"Test #{n}. Test, validated model and {e['model']}: {what}"
+                + (" (change from the initial stroke)" if gate else "")
+                + f"{filter_words(test, filt, None)}; the residuals (test − model) beneath",
+                [o], axis, start_s=test.start_s, window=window, deviation=gate))
     return out
