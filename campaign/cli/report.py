@@ -18,6 +18,9 @@ def render_report_lines(result, out: Console) -> None:
            f" ({_plural(result.pages, 'page')}, {_plural(result.figures, 'figure')}, "
            f"{result.seconds:.1f} s)")
     _print(out, "Discussion: ", str(result.discussion), " (edit it and render again)")
+    if getattr(result, "figures_folder", None):
+        _print(out, "Figures: ", str(result.figures_folder), " (each as SVG, PNG and the CSV "
+               "of its curves)")
     if result.html:
         _print(out, "HTML: ", str(result.html))
     _bullets(out, Text("warning:", style="yellow"), list(result.warnings))
