@@ -642,7 +642,8 @@ def bode(curves: Sequence[BodeCurve], resonance_hz: float | None = None,
 
 def characteristic(x_curve, curves: Sequence[tuple[str, np.ndarray, str, str]],
                    points: Sequence[tuple[str, np.ndarray, np.ndarray]], xlabel: str,
-                   ylabel: str) -> Figure:
+                   ylabel: str, x_per_pu: float = 1.0, y_per_pu: float = 1.0,
+                   y_pu_label: str | None = None) -> Figure:
     """A steady-state characteristic (Figures 2-4): points, the polynomial, classical theory.
 
     Parameters
@@ -650,25 +651,34 @@ def characteristic(x_curve, curves: Sequence[tuple[str, np.ndarray, str, str]],
     x_curve : array_like
         Abscissa of the curves [pu].
     curves : sequence of (label, y, colour, line style)
-        The model curves (polynomial of Equations 8-10, classical theory).
+        The model curves (polynomial of Equations 8-10, classical theory) [pu].
     points : sequence of (label, x, y)
-        Measured (or tabulated) points.
+        Measured (or tabulated) points [pu].
+    xlabel, ylabel : str
+        The axes' labels, in the units of ``x_per_pu`` and ``y_per_pu`` (the engineering
+        values of 1 pu: 100 % of the stroke, the rated flow in m3/s, the rated power in MW);
+        ``y_pu_label`` (the per-unit base) is added to the ordinate's label.
     """
     with house_style():
         fig = new_figure(2.6, 4.6)
         ax = fig.subplots()
+        xs = np.asarray(x_curve) * x_per_pu
         for label, y, color, style in curves:
-            ax.plot(x_curve, y, style, color=color, label=label)
-            record_curve(fig, np.asarray(x_curve), np.asarray(y), xlabel, f"{label}, {ylabel}")
+            ys = np.asarray(y) * y_per_pu
+            ax.plot(xs, ys, style, color=color, label=label)
+            record_curve(fig, xs, ys, xlabel, f"{label}, {ylabel}")
         markers = ["o", "s", "^", "D"]
         for k, (label, x, y) in enumerate(points):
-            ax.plot(x, y, markers[k % len(markers)], mfc="none", mew=0.9,
+            px, py = np.asarray(x) * x_per_pu, np.asarray(y) * y_per_pu
+            ax.plot(px, py, markers[k % len(markers)], mfc="none", mew=0.9,
                     color=[COLORS["test"], COLORS["second"], COLORS["load"]][k % 3], label=label)
-            record_curve(fig, np.asarray(x), np.asarray(y), xlabel, f"{label}, {ylabel}")
+            record_curve(fig, px, py, xlabel, f"{label}, {ylabel}")
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
-        ax.set_xlim(0, 1.02)
+        ax.set_xlim(0, 1.02 * x_per_pu)
         ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
+        if y_pu_label is not None and y_per_pu != 1.0:  # the base, beside the axis's unit
+            ax.set_ylabel(f"{ylabel} {y_pu_label}")
         figure_legend(fig, [ax], min_entries=1)
     return fig
 

@@ -313,3 +313,20 @@ def test_a_noisy_record_is_seen_filtered_with_the_raw_behind_and_raw_in_the_zoom
                       filter_of=lambda v: np.full_like(v, 0.75))
     legend_labels = [t.get_text() for t in fig.legends[0].get_texts()] if fig.legends else []
     assert "Gate stroke, raw" not in legend_labels
+
+
+def test_a_characteristic_is_drawn_in_engineering_units_with_its_base():
+    g = np.linspace(0, 1, 11)
+    fig = F.characteristic(g, [("polynomial", 0.9 * g, "#000000", "-")],
+                           [("run", np.array([0.5]), np.array([0.45]))],
+                           "Servomotor stroke G [%]", "Power P [MW]", x_per_pu=100.0,
+                           y_per_pu=95.0, y_pu_label="(1 pu = 95 MW)")
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "Servomotor stroke G [%]"
+    assert ax.get_ylabel() == "Power P [MW] (1 pu = 95 MW)"
+    x, y = ax.lines[0].get_data()
+    np.testing.assert_allclose(x[-1], 100.0)
+    np.testing.assert_allclose(y[-1], 0.9 * 95.0)
+    px, py = ax.lines[1].get_data()
+    np.testing.assert_allclose([px[0], py[0]], [50.0, 0.45 * 95.0])
+    assert ax.get_xlim()[1] == pytest.approx(102.0)

@@ -101,23 +101,28 @@ def turbine_figures(figures: FigureList, run) -> dict:
         pts_pq.append((label, qq, pq))
         pts_pg.append((label, gg, pg))
     q_axis = np.linspace(0.0, 1.0, 101)
+    # engineering units (stroke %, flow m3/s, power MW), the per-unit base in the label
+    qr, pr = u.rated_flow_m3s, u.rated_turbine_power_mw
+    stroke = {"x_per_pu": 100.0}
+    flow = {"y_per_pu": qr, "y_pu_label": f"(1 pu = {qr:g} m³/s)"}
+    power = {"y_per_pu": pr, "y_pu_label": f"(1 pu = {pr:g} MW)"}
     figs["flow"] = figures.characteristic(
         "fig-flow-stroke", "Water flow versus servomotor stroke", g,
         [(f"{poly_label} (Equation 8)", poly_q(g), COLORS["test"], "-"),
          ("classical theory: q = G", ca.classical_flow_pu(g), COLORS["classical"], "--")],
-        pts_q, "Servomotor stroke G [pu]", "Water flow Q [pu]")
+        pts_q, "Servomotor stroke G [%]", "Water flow Q [m³/s]", **stroke, **flow)
     figs["power_flow"] = figures.characteristic(
         "fig-power-flow", "Power versus water flow", q_axis,
         [(f"{poly_label} (Equation 9)", poly_pq(q_axis), COLORS["test"], "-"),
          (f"classical theory: At (q − q_nl), q_nl = {qnl:.3f}",
           ca.classical_power_of_flow_pu(q_axis, qnl), COLORS["classical"], "--")],
-        pts_pq, "Water flow Q [pu]", "Power P [pu]")
+        pts_pq, "Water flow Q [m³/s]", "Power P [MW]", x_per_pu=qr, **power)
     figs["power_stroke"] = figures.characteristic(
         "fig-power-stroke", "Power versus servomotor stroke", g,
         [(f"{poly_label} (Equation 10)", poly_pg(g), COLORS["test"], "-"),
          ("classical theory: At (G − q_nl)", ca.classical_power_of_stroke_pu(g, qnl),
           COLORS["classical"], "--")],
-        pts_pg, "Servomotor stroke G [pu]", "Power P [pu]")
+        pts_pg, "Servomotor stroke G [%]", "Power P [MW]", **stroke, **power)
     return figs
 
 
