@@ -179,7 +179,7 @@ def test_plan_with_a_reversed_stroke_calibration(tmp_path):
     path.write_text(reversed_calibration("[512, 362, 212, 12]")(EXAMPLE.read_text()))
     result = invoke("plan", path, "--json")
     assert result.exit_code == 0, result.output
-    assert json.loads(result.stdout) == json.loads(json.dumps(plan_summary(path)))
+    assert json.loads(result.stdout) == json.loads(json.dumps(rounded(plan_summary(path))))
     # the same rows upwards in mm run from open to closed: one line, not a PCHIP traceback
     path.write_text(reversed_calibration("[12, 212, 362, 512]")(EXAMPLE.read_text()))
     assert_user_error(invoke("plan", path), "unit.characteristics.table.stroke_mm: the rows run "

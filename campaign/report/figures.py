@@ -28,12 +28,10 @@ from .style import (
     light,
     new_figure,
     record_curve,
+    thin_indices,
 )
 
 TIME_LABEL = "Time [s]"
-MAX_POINTS = 800
-"""Most points drawn per curve (min-max envelope beyond, every peak kept): five per
-millimetre of a figure, finer than the line's width."""
 ZOOM_POINTS = 400
 """Most points drawn per curve of a zoom panel."""
 PU_MARGIN_IN = 0.62
@@ -82,27 +80,6 @@ class Series:
     alpha: float | None = None
     """Set (to the share of its colour kept) for a raw record drawn light behind its
     filtered trace: no entry in the legend."""
-
-
-def thin_indices(values, max_points: int | None = None) -> np.ndarray:
-    """The samples a thinned curve keeps: the min and max of each of ``max_points / 2``
-    buckets (all of them for a curve shorter than ``max_points``), in order."""
-    max_points = max_points or MAX_POINTS
-    y = np.asarray(values, dtype=float)
-    n = y.size
-    if n <= max_points:
-        return np.arange(n)
-    k = int(np.ceil(n / (max_points // 2)))  # samples per bucket
-    rows = int(np.ceil(n / k))
-    padded = np.empty(rows * k)
-    padded[:n] = y
-    padded[n:] = y[-1]
-    block = padded.reshape(rows, k)
-    base = np.arange(rows) * k
-    i_min = base + np.argmin(block, axis=1)
-    i_max = base + np.argmax(block, axis=1)
-    idx = np.column_stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)]).ravel()
-    return np.unique(np.minimum(idx, n - 1))
 
 
 def thin(time_s, values, max_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -15,6 +15,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")  # no screen, whatever the environment says
 
@@ -209,13 +210,36 @@ def record_curve(figure: Figure, x, y, x_label: str, y_label: str) -> None:
     curves.append((x_label, y_label, x, y))
 
 
+MAX_POINTS = 800
+"""Most points drawn per curve (min-max envelope beyond, every peak kept): five per
+millimetre of a figure, finer than the line's width."""
+
+def thin_indices(values, max_points: int | None = None) -> np.ndarray:
+    """The samples a thinned curve keeps: the min and max of each of ``max_points / 2``
+    buckets (all of them for a curve shorter than ``max_points``), in order."""
+    max_points = max_points or MAX_POINTS
+    y = np.asarray(values, dtype=float)
+    n = y.size
+    if n <= max_points:
+        return np.arange(n)
+    k = int(np.ceil(n / (max_points // 2)))  # samples per bucket
+    rows = int(np.ceil(n / k))
+    padded = np.empty(rows * k)
+    padded[:n] = y
+    padded[n:] = y[-1]
+    block = padded.reshape(rows, k)
+    base = np.arange(rows) * k
+    i_min = base + np.argmin(block, axis=1)
+    i_max = base + np.argmax(block, axis=1)
+    idx = np.column_stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)]).ravel()
+    return np.unique(np.minimum(idx, n - 1))
+
+
 def curves_table(figure: Figure) -> tuple[list[str], list[list]]:
     """The CSV of a figure as (header, columns): each abscissa once, followed by the curves
     drawn on it, in the order drawn, at the samples any of them kept when thinned for
     drawing (every extreme of every curve); a diagram's texts when it has no curves."""
     import numpy as np
-
-    from .figures import thin_indices
 
     curves = figure.__dict__.get("campaign_curves") or []
     if not curves:  # a block diagram: its texts
