@@ -121,7 +121,11 @@ def _pack_extensions(plan: Plan, p: np.ndarray, k: Packing) -> tuple:
             raise RuntimeError(f"extension {ext.key}: pack() gave {len(values)} values for "
                                f"its {end - first} slots {ext.slots}")
         p[first:end] = values
-        states[i] = np.asarray(ext.initial_state(dict(zip(ext.slots, values, strict=True)), k), dtype=float)
+        state = ext.initial_state(dict(zip(ext.slots, values, strict=True)), k)
+        states[i] = np.asarray(state, dtype=float).ravel()
+        if ext.scalars and states[i].size != len(ext.scalars):
+            raise RuntimeError(f"extension {ext.key}: initial_state() gave {states[i].size} "
+                               f"values for its {len(ext.scalars)} scalars {ext.scalars}")
     offsets = np.cumsum([0] + [s.size for s in states]).astype(np.int64)
     return np.concatenate(states + [np.zeros(0)]), offsets
 

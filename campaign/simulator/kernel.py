@@ -102,6 +102,13 @@ def _guarded(ext) -> bool:
     return ext.point != "conduit" and "active" in ext.functions
 
 
+def _state(i: int, *returned: str) -> str:
+    """The left-hand side of a call of extension ``i`` that returns ``returned``: with its
+    scalar states first if it has them (the tuple it gives back)."""
+    names = ([f"es{i}"] if REGISTRY[i].scalars else []) + list(returned)
+    return ", ".join(names) + " = " if names else ""
+
+
 def _guard(i: int, indent: str, call: str) -> list[str]:
     if _guarded(REGISTRY[i]):
         return [f"{indent}if on{i}:", f"{indent}    {call}"]
@@ -140,7 +147,12 @@ def source() -> str:
                 # a tuple: the parameters stay in registers across the loop's stores
                 items = "".join(f"p[{j}], " for j in range(a, b))
                 out.append(f"{indent}ep{i} = ({items})")
-                out.append(f"{indent}es{i} = xs[xoff[{i}]:xoff[{i + 1}]]")
+                n = len(REGISTRY[i].scalars)
+                if n:  # a tuple of floats, in local variables across the loop
+                    items = "".join(f"xs[xoff[{i}]{f' + {j}' if j else ''}], " for j in range(n))
+                    out.append(f"{indent}es{i} = ({items})")
+                else:
+                    out.append(f"{indent}es{i} = xs[xoff[{i}]:xoff[{i + 1}]]")
                 if _guarded(REGISTRY[i]):  # off, it is not called at all
                     out.append(f"{indent}on{i} = {_fn(i, 'active')}(ep{i})")
         elif point == "conduit_choice":
@@ -157,14 +169,16 @@ def source() -> str:
         elif point == "conduit_advance":
             for i in at["conduit"]:
                 out.append(f"{indent}elif conduit == {i}:")
-                out.append(f"{indent}    q_in = {_fn(i, 'advance')}(ep{i}, es{i}, dt, h_in, qg_eff)")
+                out.append(f"{indent}    {_state(i, 'q_in')}"
+                           f"{_fn(i, 'advance')}(ep{i}, es{i}, dt, h_in, qg_eff)")
         elif point == "head_advance":
             for i in at["head"]:
-                out.extend(_guard(i, indent, f"{_fn(i, 'advance')}(ep{i}, es{i}, dt, q_in, q_t)"))
+                out.extend(_guard(i, indent, f"{_state(i)}"
+                                             f"{_fn(i, 'advance')}(ep{i}, es{i}, dt, q_in, q_t)"))
         else:
             for i in at[point]:
                 out.extend(_guard(i, indent,
-                                  f"{var} = {_fn(i, 'step')}(ep{i}, es{i}, dt, {var})"))
+                                  f"{_state(i, var)}{_fn(i, 'step')}(ep{i}, es{i}, dt, {var})"))
         return out
 
     indents = {"conduit_output": 12, "conduit_advance": 8, "head_advance": 8, "slices": 4,

@@ -119,6 +119,8 @@ def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, inf
     fmin_seen = 0.0
     fmax_seen = 0.0
     info[0] = np.nan
+    j = 0  # the next record's column in out
+    k_record = 0  # and its step
 
     for k in range(n_steps + 1):
         # ======== algebra at t_k
@@ -146,8 +148,12 @@ def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, inf
             if turbine == 1:
                 pm = ieee_power_pu(head, q_t, qnl, at, gate_h, omega_t, 0.0)
             else:
-                pm = francis_power_pu(head_power_factor(head, head_exp),
-                                      ppoly_eval(pq_breaks, pq_coefs, q_t), omega_t, ab22)
+                # the exponent's test stays in the loop: without it, the compiler computes the
+                # power function at every step and then selects the head (Equation 7's 1)
+                factor = head
+                if head_exp != 1.0:
+                    factor = head_power_factor(head, head_exp)
+                pm = francis_power_pu(factor, ppoly_eval(pq_breaks, pq_coefs, q_t), omega_t, ab22)
 
         # PSS and exciter (closed loop)
         dv = 0.0
@@ -215,8 +221,7 @@ def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, inf
         u_sat = saturation(u, umin, umax)
 
         # ======== record
-        if k % n_sub == 0:
-            j = k // n_sub
+        if k == k_record:  # every n_sub-th step (a count, not k % n_sub at every step)
             out[0, j] = fg
             out[1, j] = u_sat
             out[2, j] = gate
@@ -228,6 +233,8 @@ def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, inf
             out[8, j] = q_t
             out[9, j] = dv
             out[10, j] = pm
+            j += 1
+            k_record += n_sub
         if k == n_steps:
             break
 

@@ -14,12 +14,9 @@ WIDTH = 0  # slot: the backlash's total width [pu stroke]
 
 @compiled
 def step(q, s, dt, gate):
-    """The stroke the water sees; ``s[0]`` holds it from the step before."""
-    if q[WIDTH] > 0.0:
-        s[0] = backlash(gate, s[0], q[WIDTH])
-    else:
-        s[0] = gate
-    return s[0]
+    """The stroke the water sees; ``s`` is (its value from the step before,)."""
+    seen = backlash(gate, s[0], q[WIDTH]) if q[WIDTH] > 0.0 else gate
+    return (seen,), seen
 
 
 @compiled
@@ -38,6 +35,7 @@ EXTENSION = Extension(
     point="gate_to_water",
     functions={"step": step, "active": active},
     initial_state=lambda packed, k: np.array([k.stroke_pu]),
+    scalars=("stroke_seen_pu",),
     neutral=0.0,
     on=0.01,
     settings=lambda v, plan: [("Linkage backlash", f"{v:g}", "pu")],

@@ -47,8 +47,13 @@ POINTS = (
     ``step(q, s, dt, pe) -> pe``: the electric power as the bench's transducer gives it.
 
 ``q`` is the extension's own packed parameters (its :attr:`Extension.slots` in order, a tuple
-in the loop, so that they stay in registers), ``s`` its own state array. A point's step
-functions chain in the registry's order. At any point but the conduit, an optional
+in the loop, so that they stay in registers), ``s`` its own states: a state array, changed in
+place (a ring buffer, the segments of a column), or, for an extension that declares
+:attr:`Extension.scalars`, a tuple of floats that the loop keeps in local variables (in
+registers, not loaded from and stored to memory at every step). Such an extension's functions
+return the new tuple as well: ``step(q, s, dt, x) -> (s, x)``, the head's ``advance(q, s, dt,
+q_in, q_t) -> s`` and the conduit's ``advance(q, s, dt, h_in, qg) -> (s, q_in)``. A point's
+step functions chain in the registry's order. At any point but the conduit, an optional
 ``active(q) -> bool`` says whether the extension is on: the loop computes it once and calls
 the others only when it is (``active`` must be false only where they are the identity, so
 that an extension switched off costs nothing and changes nothing).
@@ -110,7 +115,12 @@ class Extension:
         ``output``; see :data:`POINTS`), marked with :func:`campaign.model.jit.compiled`.
     initial_state : callable
         ``initial_state(packed, packing) -> ndarray``: its states at the steady state, from its
-        packed slots (a dict by slot name).
+        packed slots (a dict by slot name); one value per name of :attr:`scalars` if it has
+        them.
+    scalars : tuple of str
+        Names of its scalar states, if its states are a few floats (a lag's output, a level):
+        the loop passes them as a tuple ``s`` and keeps them in local variables (see
+        :data:`POINTS`). Empty for a state array.
     neutral, on : object
         A value of its key that leaves the baseline model exactly as it is, and one that
         changes the traces (for the generic tests).
@@ -148,6 +158,7 @@ class Extension:
     describe: str
     check: Callable | None = None
     diagram: Callable | None = None
+    scalars: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
 
     def __post_init__(self):

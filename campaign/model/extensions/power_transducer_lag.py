@@ -14,9 +14,15 @@ GAIN = 0  # slot: the lag's update gain over one step
 
 @compiled
 def step(q, s, dt, pe):
-    """The measured power; ``s[0]`` is the lag's state."""
-    s[0] = lag_step(s[0], pe, q[GAIN])
-    return s[0]
+    """The measured power; ``s`` is (the lag's output,)."""
+    y = lag_step(s[0], pe, q[GAIN])
+    return (y,), y
+
+
+@compiled
+def active(q):
+    """With a lag: without (a gain of 1), :func:`step` is the identity."""
+    return q[GAIN] < 1.0
 
 
 EXTENSION = Extension(
@@ -27,8 +33,9 @@ EXTENSION = Extension(
     slots=("A_PL",),
     pack=lambda value, k: (lag_gain(k.dt_s, value),),
     point="measured_power",
-    functions={"step": step},
+    functions={"step": step, "active": active},
     initial_state=lambda packed, k: np.array([k.power_pu]),
+    scalars=("power_pu",),
     neutral=0.0,
     on=0.5,
     settings=lambda v, plan: [("Power transducer, extra lag", f"{v:g}", "s")],

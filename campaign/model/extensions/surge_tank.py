@@ -73,21 +73,22 @@ def initial_state(packed, k):
 
 @compiled
 def step(q, s, dt, h):
-    """The tank's level is the penstock's inlet head."""
+    """The tank's level ``s[1]`` is the penstock's inlet head; ``s`` is (tunnel flow, level)."""
     if q[ON] > 0.0:
-        return s[1]
-    return h
+        return s, s[1]
+    return s, h
 
 
 @compiled
 def advance(q, s, dt, q_in, q_t):
+    """The tunnel's flow and the tank's level after the step, (flow, level) [pu]."""
     if q[ON] > 0.0:
         q_tun = s[0]
         h_tank = s[1]
         q_tun += dt / q[TW_TUN] * (q[HG] - h_tank - q[PHI_TUN] * q_tun * abs(q_tun))
         h_tank += dt / q[CS] * (q_tun - q_in)
-        s[0] = q_tun
-        s[1] = h_tank
+        return (q_tun, h_tank)
+    return s
 
 
 def check(value, plan):
@@ -149,6 +150,7 @@ EXTENSION = Extension(
     point="head",
     functions={"step": step, "advance": advance, "active": active},
     initial_state=initial_state,
+    scalars=("tunnel_flow_pu", "tank_level_pu"),
     neutral=None,
     on=SurgeTank(tunnel_length_m=2000, tunnel_area_m2=50, tank_area_m2=300),
     settings=_settings,

@@ -34,13 +34,15 @@ def pack(value, k):
 @compiled
 def step(q, s, dt, h):
     """The head at the penstock's inlet, less the tailwater's rise ``s[0]`` [pu]."""
-    return h - s[0]
+    return s, h - s[0]
 
 
 @compiled
 def advance(q, s, dt, q_in, q_t):
+    """The tailwater's rise after the step, (rise,) [pu head]."""
     if q[RISE] > 0.0:
-        s[0] = lag_step(s[0], q[RISE] * (q_t - q[FLOW0]), q[GAIN])
+        return (lag_step(s[0], q[RISE] * (q_t - q[FLOW0]), q[GAIN]),)
+    return s
 
 
 def check(value, plan):
@@ -69,6 +71,7 @@ EXTENSION = Extension(
     point="head",
     functions={"step": step, "advance": advance, "active": active},
     initial_state=lambda packed, k: np.zeros(1),
+    scalars=("rise_pu",),
     neutral=TailwaterRise(rise_m_per_m3s=0.0, lag_s=2.0),
     on=TailwaterRise(rise_m_per_m3s=0.05, lag_s=2.0),
     settings=lambda v, plan: [("Tailwater rise", f"{v.rise_m_per_m3s:g}", "m per m3/s"),
