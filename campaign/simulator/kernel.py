@@ -13,7 +13,9 @@ numba caches its machine code beside it; :func:`source` gives it.
 
 Parameters come packed in one float array: the baseline model's slots (:data:`BASE_SLOTS`,
 indexed by :class:`P`) and then each extension's slots in the registry's order
-(:data:`LAYOUT`); each extension's states come in one float array with the offsets of each.
+(:data:`LAYOUT`); each extension's states come in one float array with the offsets of each,
+and the loop takes an extension's :attr:`~campaign.model.extensions.Extension.scalars` out of it
+into local variables (a tuple) before its first step.
 """
 
 from __future__ import annotations
@@ -240,7 +242,8 @@ def _register():
 
     for fn in MARKED:
         if not getattr(fn, "_campaign_registered", False):
-            # (inline="always", numba's own inlining, made the loop a third slower)
+            # (inline="always", numba's own inlining, made the loop a third slower; for the
+            # elastic column's advance alone, which the compiler calls, it changed nothing)
             register_jitable(fn)
             fn._campaign_registered = True
 

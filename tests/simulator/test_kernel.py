@@ -48,3 +48,38 @@ def test_the_c_loops_parameter_names_are_slots_of_the_kernel():
     text = (ROOT / "benchmarks" / "bare_loop.c").read_text()
     names = [n.strip() for n in re.search(r"enum \{([^}]*N_PARAMS)\s*\}", text).group(1).split(",")]
     assert set(names[:-1]) <= set(SLOTS)
+
+
+def test_scalar_states_are_a_tuple_of_locals_that_every_call_gives_back():
+    text = source()
+    scalar = [i for i, e in enumerate(REGISTRY) if e.scalars]
+    assert {REGISTRY[i].key for i in scalar} >= {"backlash_pu", "surge_tank", "tailwater_rise",
+                                                   "power_transducer_lag_s",
+                                                   "frequency_transducer_lag_s"}
+    for i in scalar:
+        n = len(REGISTRY[i].scalars)
+        items = ", ".join(f"xs[xoff[{i}]{f' + {j}' if j else ''}]" for j in range(n))
+        assert f"es{i} = ({items}, )" in text, REGISTRY[i].key
+        assert f"xs[xoff[{i}]:" not in text
+        for role in set(REGISTRY[i].functions) - {"active", "output"}:
+            assert re.search(rf"es{i}(, \w+)? = x{i}_{role}\(", text), (REGISTRY[i].key, role)
+    # ring buffers and segments stay arrays, changed in place
+    for i, e in enumerate(REGISTRY):
+        if not e.scalars:
+            assert f"es{i} = xs[xoff[{i}]:xoff[{i + 1}]]" in text, e.key
+
+
+def test_an_initial_state_without_one_value_per_scalar_is_an_error(example_plan, monkeypatch):
+    import numpy as np
+
+    broken = tuple(dataclasses.replace(e, initial_state=lambda packed, k: np.zeros(2))
+                   if e.key == "backlash_pu" else e for e in REGISTRY)
+    monkeypatch.setattr(core, "REGISTRY", broken)
+    with pytest.raises(RuntimeError, match=r"backlash_pu: initial_state\(\) gave 2 values"):
+        core.build_setup(example_plan, example_plan.test(1))
+
+
+def test_the_head_exponents_power_is_guarded_in_the_loop():
+    # without the test on the exponent, the compiler computed h ** 1 at every step
+    assert re.search(r"if head_exp != 1\.0:\n\s+factor = head_power_factor\(head, head_exp\)",
+                     source())

@@ -1,0 +1,52 @@
+"""Known answers of the extensions' step functions, called as plain Python (the compiled loop
+runs the same source): the scalar states come in as a tuple and go out as the new tuple."""
+
+import math
+
+from campaign.model.extensions import (
+    backlash,
+    frequency_transducer_lag,
+    power_transducer_lag,
+    surge_tank,
+    tailwater_rise,
+)
+from campaign.model.extensions.surge_tank import CS, HG, ON, PHI_TUN, TW_TUN
+
+
+def test_backlash_holds_its_output_inside_the_width():
+    q = (0.01,)
+    assert backlash.step(q, (0.5,), 0.001, 0.504) == ((0.5,), 0.5)  # inside: held
+    s, seen = backlash.step(q, (0.5,), 0.001, 0.52)  # pushed: 0.52 - 0.005
+    assert seen == s[0] and math.isclose(seen, 0.515, rel_tol=1e-15)
+    assert backlash.step((0.0,), (0.5,), 0.001, 0.52) == ((0.52,), 0.52)
+    assert backlash.active(q) and not backlash.active((0.0,))
+
+
+def test_transducer_lags_advance_their_output_and_are_off_at_a_gain_of_1():
+    for ext in (power_transducer_lag, frequency_transducer_lag):
+        s, y = ext.step((0.25,), (1.0,), 0.001, 2.0)
+        assert s == (1.25,) and y == 1.25
+        assert ext.step((1.0,), (1.0,), 0.001, 2.0) == ((2.0,), 2.0)  # no lag: the input
+        assert ext.active((0.25,)) and not ext.active((1.0,))
+
+
+def test_surge_tank_gives_its_level_and_advances_flow_and_level():
+    q = [0.0] * 5
+    q[ON], q[TW_TUN], q[PHI_TUN], q[CS], q[HG] = 1.0, 2.0, 0.01, 100.0, 1.1
+    q = tuple(q)
+    s = (0.8, 1.09)
+    assert surge_tank.step(q, s, 0.001, 1.1) == (s, 1.09)
+    q_tun, level = surge_tank.advance(q, s, 0.001, 0.7, 0.7)
+    assert math.isclose(q_tun, 0.8 + 0.001 / 2.0 * (1.1 - 1.09 - 0.01 * 0.64), rel_tol=1e-15)
+    assert math.isclose(level, 1.09 + 0.001 / 100.0 * (q_tun - 0.7), rel_tol=1e-15)
+    off = (0.0,) + q[1:]
+    assert surge_tank.step(off, s, 0.001, 1.1) == (s, 1.1)
+    assert surge_tank.advance(off, s, 0.001, 0.7, 0.7) == s
+
+
+def test_tailwater_rise_lowers_the_head_and_lags_the_flow():
+    q = (0.2, 0.5, 0.8)  # rise per flow, lag gain, steady flow
+    assert tailwater_rise.step(q, (0.01,), 0.001, 1.0) == ((0.01,), 0.99)
+    (rise,) = tailwater_rise.advance(q, (0.01,), 0.001, 0.9, 0.9)
+    assert math.isclose(rise, 0.01 + 0.5 * (0.2 * 0.1 - 0.01), rel_tol=1e-12)
+    assert tailwater_rise.advance((0.0, 0.5, 0.8), (0.0,), 0.001, 0.9, 0.9) == (0.0,)
