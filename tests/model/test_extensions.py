@@ -3,13 +3,17 @@ runs the same source): the scalar states come in as a tuple and go out as the ne
 
 import math
 
+import numpy as np
+
 from campaign.model.extensions import (
     backlash,
+    elastic_water_column,
     frequency_transducer_lag,
     power_transducer_lag,
     surge_tank,
     tailwater_rise,
 )
+from campaign.model.extensions.elastic_water_column import C_SEG, L_SEG, NSEG, PHI_SEG
 from campaign.model.extensions.surge_tank import CS, HG, ON, PHI_TUN, TW_TUN
 
 
@@ -50,3 +54,31 @@ def test_tailwater_rise_lowers_the_head_and_lags_the_flow():
     (rise,) = tailwater_rise.advance(q, (0.01,), 0.001, 0.9, 0.9)
     assert math.isclose(rise, 0.01 + 0.5 * (0.2 * 0.1 - 0.01), rel_tol=1e-12)
     assert tailwater_rise.advance((0.0, 0.5, 0.8), (0.0,), 0.001, 0.9, 0.9) == (0.0,)
+
+
+def _two_pass_advance(q, s, dt, h_in, qg):
+    """The elastic column's step as two passes (every flow, then every head): the reference."""
+    s = np.array(s)
+    n = int(q[NSEG])
+    for i in range(n):
+        hu = h_in if i == 0 else s[n + i - 1]
+        s[i] += dt / q[L_SEG] * (hu - s[n + i] - q[PHI_SEG] * s[i] * abs(s[i]))
+    for i in range(n - 1):
+        s[n + i] += dt / q[C_SEG] * (s[i] - s[i + 1])
+    hl = max(s[2 * n - 1], 1e-9)
+    fh = (s[n - 1] - qg * np.sqrt(hl)) / (0.5 * q[C_SEG])
+    dfh = -qg / (2.0 * np.sqrt(hl) * 0.5 * q[C_SEG])
+    s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+    return s
+
+
+def test_elastic_column_one_pass_is_the_two_pass_step_to_the_bit():
+    q = (1.0, 4.0, 0.3, 0.02, 0.001)
+    rng = np.random.default_rng(3)
+    s = np.concatenate([0.8 + 0.01 * rng.standard_normal(4), 1.0 + 0.01 * rng.standard_normal(4)])
+    want = _two_pass_advance(q, s, 0.001, 1.02, 0.85)
+    got = s.copy()
+    q_in = elastic_water_column.advance(q, got, 0.001, 1.02, 0.85)
+    assert np.array_equal(got, want) and q_in == want[0]
+    head, flow = elastic_water_column.output(q, got, 0.85)
+    assert head == want[7] and flow == 0.85 * np.sqrt(want[7])

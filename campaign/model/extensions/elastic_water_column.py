@@ -68,16 +68,25 @@ def advance(q, s, dt, h_in, qg):
     l_seg = q[L_SEG]
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
+    # one pass: segment i's flow from the heads at its ends (before the step), then the head
+    # between segments i - 1 and i from their new flows; each value is read and written once
+    h_up = h_in  # the head upstream of segment i, before the step
+    q_up = 0.0  # the new flow of segment i - 1
     for i in range(n):
-        hu = h_in if i == 0 else s[n + i - 1]
-        s[i] += dt / l_seg * (hu - s[n + i] - phi_seg * s[i] * abs(s[i]))
-    for i in range(n - 1):
-        s[n + i] += dt / c_seg * (s[i] - s[i + 1])
+        h_down = s[n + i]
+        q_i = s[i]
+        q_i += dt / l_seg * (h_up - h_down - phi_seg * q_i * abs(q_i))
+        s[i] = q_i
+        if i > 0:
+            h_up += dt / c_seg * (q_up - q_i)
+            s[n + i - 1] = h_up
+        h_up = h_down
+        q_up = q_i
     # turbine node, half a segment's storage, linearly implicit
-    last = s[2 * n - 1]
+    last = h_up
     hl = last if last > 1e-9 else 1e-9
     sq = np.sqrt(hl)
-    fh = (s[n - 1] - qg * sq) / (0.5 * c_seg)
+    fh = (q_up - qg * sq) / (0.5 * c_seg)
     dfh = -qg / (2.0 * sq * 0.5 * c_seg)
     s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
     return s[0]
