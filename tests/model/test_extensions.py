@@ -14,7 +14,7 @@ from campaign.model.extensions import (
     tailwater_rise,
 )
 from campaign.model.extensions.elastic_water_column import C_SEG, L_SEG, NSEG, PHI_SEG
-from campaign.model.extensions.surge_tank import CS, HG, ON, PHI_TUN, TW_TUN
+from campaign.model.extensions.surge_tank import CS, DT_CS, DT_TW, HG, ON, PHI_TUN, TW_TUN
 
 
 def test_backlash_holds_its_output_inside_the_width():
@@ -35,8 +35,9 @@ def test_transducer_lags_advance_their_output_and_are_off_at_a_gain_of_1():
 
 
 def test_surge_tank_gives_its_level_and_advances_flow_and_level():
-    q = [0.0] * 5
+    q = [0.0] * 7
     q[ON], q[TW_TUN], q[PHI_TUN], q[CS], q[HG] = 1.0, 2.0, 0.01, 100.0, 1.1
+    q[DT_TW], q[DT_CS] = 0.001 / 2.0, 0.001 / 100.0
     q = tuple(q)
     s = (0.8, 1.09)
     assert surge_tank.step(q, s, 0.001, 1.1) == (s, 1.09)
@@ -73,7 +74,7 @@ def _two_pass_advance(q, s, dt, h_in, qg):
 
 
 def test_elastic_column_one_pass_is_the_two_pass_step_to_the_bit():
-    q = (1.0, 4.0, 0.3, 0.02, 0.001)
+    q = (1.0, 4.0, 0.3, 0.02, 0.001, 0.001 / 0.3, 0.001 / 0.02)  # ..., dt / L, dt / C
     rng = np.random.default_rng(3)
     s = np.concatenate([0.8 + 0.01 * rng.standard_normal(4), 1.0 + 0.01 * rng.standard_normal(4)])
     want = _two_pass_advance(q, s, 0.001, 1.02, 0.85)

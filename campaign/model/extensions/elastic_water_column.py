@@ -14,7 +14,9 @@ from pydantic import Field
 from ..jit import compiled
 from .base import IGNORED, Extension, Section
 
-ON, NSEG, L_SEG, C_SEG, PHI_SEG = range(5)  # slots
+# slots; the step over a segment's inertia and storage, dt / L and dt / C, packed (a division
+# at every step kept the divider busy)
+ON, NSEG, L_SEG, C_SEG, PHI_SEG, DT_L, DT_C = range(7)
 
 
 class ElasticWaterColumn(Section):
@@ -28,10 +30,12 @@ class ElasticWaterColumn(Section):
 
 def pack(value, k):
     if value is None:
-        return (0.0, 0.0, 0.0, 0.0, 0.0)
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     n = value.segments
     tw = k.water_starting_time_s
-    return (1.0, n, tw / n, value.wave_travel_time_s**2 / (tw * n), k.penstock_loss_pu / n)
+    l_seg = tw / n
+    c_seg = value.wave_travel_time_s**2 / (tw * n)
+    return (1.0, n, l_seg, c_seg, k.penstock_loss_pu / n, k.dt_s / l_seg, k.dt_s / c_seg)
 
 
 def initial_state(packed, k):
@@ -65,7 +69,8 @@ def output(q, s, qg):
 def advance(q, s, dt, h_in, qg):
     """One step of the segments' flows ``s[:n]`` and heads ``s[n:]``; the inlet flow after it."""
     n = int(q[NSEG])
-    l_seg = q[L_SEG]
+    dt_l = q[DT_L]  # dt / L_SEG
+    dt_c = q[DT_C]  # dt / C_SEG
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
     # one pass: segment i's flow from the heads at its ends (before the step), then the head
@@ -75,10 +80,10 @@ def advance(q, s, dt, h_in, qg):
     for i in range(n):
         h_down = s[n + i]
         q_i = s[i]
-        q_i += dt / l_seg * (h_up - h_down - phi_seg * q_i * abs(q_i))
+        q_i += dt_l * (h_up - h_down - phi_seg * q_i * abs(q_i))
         s[i] = q_i
         if i > 0:
-            h_up += dt / c_seg * (q_up - q_i)
+            h_up += dt_c * (q_up - q_i)
             s[n + i - 1] = h_up
         h_up = h_down
         q_up = q_i
@@ -111,7 +116,7 @@ EXTENSION = Extension(
     key="elastic_water_column",
     annotation=ElasticWaterColumn | None,
     field=Field(None),
-    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG"),
+    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG", "DT_L_SEG", "DT_C_SEG"),
     pack=pack,
     point="conduit",
     functions={"active": active, "output": output, "advance": advance},

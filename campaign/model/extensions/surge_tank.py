@@ -10,7 +10,9 @@ from ..hydraulics import G_M_S2, tank_filling_time_s
 from ..jit import compiled
 from .base import IGNORED, Extension, Section
 
-ON, TW_TUN, PHI_TUN, CS, HG = range(5)  # slots
+# slots; the step over the tunnel's Tw and the tank's filling time, dt / Tw and dt / F, packed
+# (a division at every step kept the divider busy)
+ON, TW_TUN, PHI_TUN, CS, HG, DT_TW, DT_CS = range(7)
 
 
 class SurgeTank(Section):
@@ -48,7 +50,7 @@ def tunnel_length_m(tunnel_water_starting_time_s, unit, tunnel_area_m2=1.0) -> f
 
 def pack(value, k):
     if value is None:
-        return (0.0, 0.0, 0.0, 0.0, k.gross_head_pu)
+        return (0.0, 0.0, 0.0, 0.0, k.gross_head_pu, 0.0, 0.0)
     u = k.plan.unit
     phi_tun = value.tunnel_head_loss_m / u.rated_net_head_m
     if phi_tun > k.penstock_loss_pu:
@@ -59,9 +61,9 @@ def pack(value, k):
     k.penstock_loss_pu -= phi_tun
     q0 = k.flow_pu
     k.inlet_head_pu = k.gross_head_pu - phi_tun * q0 * abs(q0)
-    return (1.0, tunnel_water_starting_time_s(value, u), phi_tun,
-            tank_filling_time_s(value.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s),
-            k.gross_head_pu)
+    tw_tun = tunnel_water_starting_time_s(value, u)
+    filling = tank_filling_time_s(value.tank_area_m2, u.rated_net_head_m, u.rated_flow_m3s)
+    return (1.0, tw_tun, phi_tun, filling, k.gross_head_pu, k.dt_s / tw_tun, k.dt_s / filling)
 
 
 def initial_state(packed, k):
@@ -85,8 +87,8 @@ def advance(q, s, dt, q_in, q_t):
     if q[ON] > 0.0:
         q_tun = s[0]
         h_tank = s[1]
-        q_tun += dt / q[TW_TUN] * (q[HG] - h_tank - q[PHI_TUN] * q_tun * abs(q_tun))
-        h_tank += dt / q[CS] * (q_tun - q_in)
+        q_tun += q[DT_TW] * (q[HG] - h_tank - q[PHI_TUN] * q_tun * abs(q_tun))
+        h_tank += q[DT_CS] * (q_tun - q_in)
         return (q_tun, h_tank)
     return s
 
@@ -145,7 +147,7 @@ EXTENSION = Extension(
     key="surge_tank",
     annotation=SurgeTank | None,
     field=Field(None),
-    slots=("SURGE", "TW_TUN", "PHI_TUN", "CS", "HG_TUN"),
+    slots=("SURGE", "TW_TUN", "PHI_TUN", "CS", "HG_TUN", "DT_TW_TUN", "DT_CS"),
     pack=pack,
     point="head",
     functions={"step": step, "advance": advance, "active": active},
