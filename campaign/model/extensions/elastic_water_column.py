@@ -20,7 +20,9 @@ from pydantic import Field
 from ..jit import compiled
 from .base import IGNORED, Extension, Section
 
-ON, NSEG, L_SEG, C_SEG, PHI_SEG, L_FIRST = range(6)  # slots
+# slots; the step over a segment's inertia and storage, dt / L and dt / C, packed (a division
+# at every step kept the divider busy); the first segment's inertia holds the rigid intake's
+ON, NSEG, L_SEG, C_SEG, PHI_SEG, DT_L, DT_C, L_FIRST, DT_L_FIRST = range(9)
 
 
 class ElasticWaterColumn(Section):
@@ -49,13 +51,16 @@ def rigid_share(value, unit) -> float:
 
 def pack(value, k):
     if value is None:
-        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return (0.0,) * 9
     n = value.segments
     tw = k.water_starting_time_s
     tw_rigid = rigid_share(value, k.plan.unit) * tw
-    tp = tw - tw_rigid
-    return (1.0, n, tp / n, value.wave_travel_time_s**2 / (tp * n), k.penstock_loss_pu / n,
-            tp / n + tw_rigid)
+    tp = tw - tw_rigid  # the penstock's own
+    l_seg = tp / n
+    c_seg = value.wave_travel_time_s**2 / (tp * n)
+    l_first = l_seg + tw_rigid
+    return (1.0, n, l_seg, c_seg, k.penstock_loss_pu / n, k.dt_s / l_seg, k.dt_s / c_seg,
+            l_first, k.dt_s / l_first)
 
 
 def initial_state(packed, k):
@@ -89,19 +94,30 @@ def output(q, s, qg):
 def advance(q, s, dt, h_in, qg):
     """One step of the segments' flows ``s[:n]`` and heads ``s[n:]``; the inlet flow after it."""
     n = int(q[NSEG])
-    l_seg = q[L_SEG]
+    dt_l = q[DT_L]  # dt / L_SEG
+    dt_c = q[DT_C]  # dt / C_SEG
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
-    s[0] += dt / q[L_FIRST] * (h_in - s[n] - phi_seg * s[0] * abs(s[0]))
-    for i in range(1, n):
-        s[i] += dt / l_seg * (s[n + i - 1] - s[n + i] - phi_seg * s[i] * abs(s[i]))
-    for i in range(n - 1):
-        s[n + i] += dt / c_seg * (s[i] - s[i + 1])
+    # one pass: segment i's flow from the heads at its ends (before the step), then the head
+    # between segments i - 1 and i from their new flows; each value is read and written once
+    h_up = h_in  # the head upstream of segment i, before the step
+    q_up = 0.0  # the new flow of segment i - 1
+    for i in range(n):
+        h_down = s[n + i]
+        q_i = s[i]
+        # the first segment's inertia holds the rigid intake's
+        q_i += (q[DT_L_FIRST] if i == 0 else dt_l) * (h_up - h_down - phi_seg * q_i * abs(q_i))
+        s[i] = q_i
+        if i > 0:
+            h_up += dt_c * (q_up - q_i)
+            s[n + i - 1] = h_up
+        h_up = h_down
+        q_up = q_i
     # turbine node, half a segment's storage, linearly implicit
-    last = s[2 * n - 1]
+    last = h_up
     hl = last if last > 1e-9 else 1e-9
     sq = np.sqrt(hl)
-    fh = (s[n - 1] - qg * sq) / (0.5 * c_seg)
+    fh = (q_up - qg * sq) / (0.5 * c_seg)
     dfh = -qg / (2.0 * sq * 0.5 * c_seg)
     s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
     return s[0]
@@ -126,7 +142,8 @@ EXTENSION = Extension(
     key="elastic_water_column",
     annotation=ElasticWaterColumn | None,
     field=Field(None),
-    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG", "L_FIRST"),
+    slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG", "DT_L_SEG", "DT_C_SEG", "L_FIRST",
+           "DT_L_FIRST"),
     pack=pack,
     point="conduit",
     functions={"active": active, "output": output, "advance": advance},
