@@ -21,11 +21,11 @@ step, the water column with a linearly implicit Euler step (as the simulator doe
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
+from ..model.blocks import lag_gain, saturation
+from ..simulator import kernel as _kernel  # noqa: F401  (registers the model's blocks with numba)
 from ..simulator.disturbances import disturbance_pu
 
 HYGOV_CODE = 0
@@ -44,21 +44,6 @@ OUT = ("freq_dev", "pid_out", "gate", "TU_pelec", "TU_pmec", "Sim_pmec", "Sim_pe
 
 BAND_WIDTH = 6
 
-
-@njit(cache=True)
-def _lag(dt, tau):
-    if tau <= 0.0:
-        return 1.0
-    return 1.0 - math.exp(-dt / tau)
-
-
-@njit(cache=True)
-def _clip(x, lo, hi):
-    if x < lo:
-        return lo
-    if x > hi:
-        return hi
-    return x
 
 
 @njit(cache=True)
@@ -115,8 +100,8 @@ def run_standard(code, g, init, b, bands, dpar, samples, n_steps, n_sub, out, in
     if code == HYGOV_CODE:
         big_r, r_t, t_r, t_f, t_g, velm, gmax, gmin, t_w, a_t, d_t, q_nl = (
             g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11])
-        a_f = _lag(dt, t_f)
-        a_g = _lag(dt, t_g)
+        a_f = lag_gain(dt, t_f)
+        a_g = lag_gain(dt, t_g)
         c = init[0]
         gate = init[0]
         q = init[1]
@@ -130,10 +115,10 @@ def run_standard(code, g, init, b, bands, dpar, samples, n_steps, n_sub, out, in
             g[13], g[14])
         kp2 = kp - ta * ki  # (Kp + Ki/s + Kd s)/(1 + s Ta)^2 as (Kp' + Ki/s + Kd' s/(1 + s Ta))
         kd2 = ta * ta * ki - ta * kp + kd  # followed by 1/(1 + s Ta)
-        a_reg = _lag(dt, t_reg)
-        a_ta = _lag(dt, ta)
-        a_tb = _lag(dt, tb)
-        a_ll = _lag(dt, 0.5 * t_w)
+        a_reg = lag_gain(dt, t_reg)
+        a_ta = lag_gain(dt, ta)
+        a_tb = lag_gain(dt, tb)
+        a_ll = lag_gain(dt, 0.5 * t_w)
         gate = init[0]
         y_ll = init[1]  # the water column's lag state: the power of the gate in steady state
         x1 = 0.0  # REG x (Pe - Pref), lagged
@@ -179,7 +164,7 @@ def run_standard(code, g, init, b, bands, dpar, samples, n_steps, n_sub, out, in
             pm = a_t * head * (q - q_nl) - d_t * omega_t * gate
         else:
             pw = gate_to_power_pu(gate, g)
-            pm = _clip(3.0 * y_ll - 2.0 * pw, pmin, pmax) - d_t * omega_t
+            pm = saturation(3.0 * y_ll - 2.0 * pw, pmin, pmax) - d_t * omega_t
 
         # PSS and exciter (closed loop)
         dv = 0.0
@@ -191,7 +176,7 @@ def run_standard(code, g, init, b, bands, dpar, samples, n_steps, n_sub, out, in
                 x = bands[base + 2] * x + (1.0 - bands[base + 2]) * s1[bb]
                 x = bands[base + 4] * x + (1.0 - bands[base + 4]) * s2[bb]
                 vpss += bands[base + 1] * x
-            vpss = _clip(vpss, -pss_limit, pss_limit)
+            vpss = saturation(vpss, -pss_limit, pss_limit)
             ramp = (vpss - vpss_prev) * exc_tau_h
             vm = exc_gain * (vpss - ramp) + (vm - exc_gain * (vpss_prev - ramp)) * exc_a
             vpss_prev = vpss
@@ -251,8 +236,8 @@ def run_standard(code, g, init, b, bands, dpar, samples, n_steps, n_sub, out, in
             ef += a_f * (e - ef)
             xi += dt * ef / (r_t * t_r)
             c_free = xi + ef / r_t
-            c_new = _clip(c_free, c - velm * dt, c + velm * dt)
-            c_new = _clip(c_new, gmin, gmax)
+            c_new = saturation(c_free, c - velm * dt, c + velm * dt)
+            c_new = saturation(c_new, gmin, gmax)
             if c_new != c_free:  # non-windup: the integral holds the limited output
                 xi = c_new - ef / r_t
             c = c_new
@@ -268,7 +253,7 @@ def run_standard(code, g, init, b, bands, dpar, samples, n_steps, n_sub, out, in
             x5 += a_tb * (x3 - x5)
             x2 += dt * ki * e
             x4 += a_ta * (e - x4)
-            gate = _clip(gate + dt * _clip(x5, velmn, velmx), gatmn, gatmx)
+            gate = saturation(gate + dt * saturation(x5, velmn, velmx), gatmn, gatmx)
             y_ll += a_ll * (gate_to_power_pu(gate, g) - y_ll)
             x1 += a_reg * (reg * (pe - pref) - x1)
 
