@@ -113,11 +113,14 @@ CASES = (
            {"wave_travel_time_s": ("rel", 0.10)},
            "the sweep up to 3 Hz crosses the 1/(4 Te) = 0.83 Hz resonance; 10 % moves it by "
            "0.08 Hz"),
-    Hidden("surge_tank", {"tunnel_water_starting_time_s": 8.0, "tank_filling_time_s": 100.0},
+    Hidden("surge_tank", {"tunnel_water_starting_time_s": 8.0, "tank_filling_time_s": 100.0,
+                          "tunnel_loss_share": 0.5},
            (26,),
-           {"tunnel_water_starting_time_s": ("rel", 0.15), "tank_filling_time_s": ("rel", 0.15)},
+           {"tunnel_water_starting_time_s": ("rel", 0.15), "tank_filling_time_s": ("rel", 0.15),
+            "tunnel_loss_share": ("abs", 0.25)},
            "the 300 s step shows 1.7 periods of 2 pi sqrt(Tw F) = 178 s; its amplitude and "
-           "period fix both to about 15 %, and the period to 5 %",
+           "period fix both to about 15 %, and the period to 5 %; the oscillation's decay the "
+           "tunnel's share of the head loss",
            extra={"period_rel": 0.05}),
     Hidden("tailwater_rise", {"rise_m_per_m3s": 0.01, "lag_s": 20.0}, (26,),
            {"rise_m_per_m3s": ("rel", 0.25), "lag_s": ("rel", 0.5)},

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from tests.plant.campaign import plant_campaign
+from tests.plant.campaign import MODEL_HEAD_LAW, plant_campaign
 from tests.plant.params import G, PlantParams
 
 from .campaigns import RECOVERED, TIMINGS
@@ -113,16 +113,17 @@ CASES = (
           "opening_rate_limit": {"opening_rate_pu_per_s": (0.03, 0.30, "rel")}}),
     Case("surge tank and tailwater rise",
          {"tunnel_length_m": 2000.0, "chamber_area_m2": 300.0,
-          "tailwater_rise_m_per_m3s": 0.01, "tailwater_lag_s": 20.0}, BASE + (26,),
+          "tailwater_rise_m_per_m3s": 0.01, "tailwater_lag_s": 20.0, **MODEL_HEAD_LAW},
+         BASE + (26, 27),
          {"surge_tank": {"period_s": (2 * math.pi * math.sqrt(_tw_tunnel(2000.0)
                                                               * _filling(300.0)), 0.15,
                                       "rel")},
           "tailwater_rise": {"rise_m_per_m3s": (0.01, 0.35, "rel")}},
-         "both slow, in the long step",
-         xfail="the tailwater's slow drop and the mass oscillation are confounded in the one "
-               "long step: the surge tank is named and recovered (period within 3 %), the "
-               "tailwater rise fitted alone goes to the bound of its range and, refitted with "
-               "the tank, improves the criterion by 5 (not 10)"),
+         "both slow: two long steps, so that a held-out test can confirm what only long "
+         "records show, and the plan's head law p = h P(q) in the plant: with the default "
+         "similarity law the tank's drawdown of several per cent makes the efficiency's head "
+         "dependence a third difference, which the tank's fit absorbs in Test #4, and the "
+         "tailwater rise (fitted at 0.012) then fails the held-out tests"),
 )
 
 CONTROL = Case("control", {}, BASE, {})

@@ -14,13 +14,19 @@ def _tank_start(plan):
     return 300.0
 
 
+def _share_start(plan):
+    return 0.5
+
+
 def apply(plan, v):
     u = plan.unit
     area = 1.0  # the tunnel's length and section only enter through L / A
     length = tunnel_length_m(v["tunnel_water_starting_time_s"], u, area)
     tank = v["tank_filling_time_s"] * u.rated_flow_m3s / u.rated_net_head_m
+    loss = float(v.get("tunnel_loss_share", 0.0)) * u.head_loss_at_rated_flow_m
     return with_extension(plan, "surge_tank", SurgeTank(
-        tunnel_length_m=float(length), tunnel_area_m2=area, tank_area_m2=float(tank)))
+        tunnel_length_m=float(length), tunnel_area_m2=area, tank_area_m2=float(tank),
+        tunnel_head_loss_m=loss))
 
 
 def period_s(v) -> float:
@@ -45,7 +51,12 @@ HYPOTHESIS = Hypothesis(
     (Parameter("tunnel_water_starting_time_s", 1.0, 60.0, _tunnel_start,
                "headrace tunnel water starting time"),
      Parameter("tank_filling_time_s", 20.0, 3000.0, _tank_start,
-               "surge chamber storage constant A_s Hr / Qr")),
+               "surge chamber storage constant A_s Hr / Qr"),
+     # the tunnel's friction damps the mass oscillation: a tank without it oscillates on
+     # for ever, and another cause (a tailwater's slow drop) would be fitted to the decay
+     Parameter("tunnel_loss_share", 0.0, 1.0, _share_start,
+               "share of the unit's head loss at rated flow in the tunnel", edge_ok=True,
+               consistent=False, grid_points=2)),
     apply,
     "a slow oscillation of power after a step (tens of seconds to minutes)",
     "long load or frequency steps (several minutes)",
