@@ -26,8 +26,10 @@ from ..plan.schema import Plan
 from ..procedures import procedure
 from .replay import replay
 
-COMPARED = ("pid_out", "gate", "TU_pelec")
-"""Signals compared in every test; in closed loop the simulated frequency too."""
+COMPARED = ("pid_out", "gate", "TU_pelec", "head")
+"""Signals compared in every test where they are recorded (the net head where a pressure
+transducer at the spiral case records it: the methodology's "net head values if available");
+in closed loop the simulated frequency too."""
 
 DECIMATE_HZ = 10.0
 

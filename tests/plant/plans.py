@@ -184,6 +184,8 @@ def campaign_tests() -> list[dict]:
         t = copy.deepcopy(added)
         t["recording"] = {"file": f"bench/test{t['number']}.csv", "time_channel": "Time",
                           "channels": copy.deepcopy(OPEN_LOOP_CHANNELS)}
+        if t["number"] == 28:  # the spiral case's pressure, read as the net head
+            t["recording"]["channels"]["head"] = {"name": "Net_head", "unit": "m"}
         tests.append(t)
     return tests
 

@@ -42,14 +42,10 @@ CASES = (
     # (label, plant effects, tests, hypothesis, the figure, its hidden value, relative tolerance)
     ("surge period 60 s", _surge(60.0, 3.0), (27,), "surge_tank", _period, 60.0, 0.15),
     ("surge period 400 s", _surge(400.0, 15.0), (27,), "surge_tank", _period, 400.0, 0.15),
-    pytest.param("wave travel time 0.1 s", {"penstock_wave_speed_m_s": 1800.0}, (28,),
-                 "elastic_water_column", lambda v: v["wave_travel_time_s"], 0.1, 0.15,
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "not identified by the 0.5-5 Hz sweep: the model at the plant's own 0.1 s "
-                     "misses the record by 5 % more than the rigid column does (cost 7.4e-4 "
-                     "against 7.0e-4), the best fit goes to the range's lower bound (0.05 s) "
-                     "and lowers the NRMSE by 0.14 % of the range only: the servomotor barely "
-                     "moves the gate at the 2.5 Hz resonance; not found yet"))),
+    # a short penstock's resonance (2.5 Hz) shows in the spiral case's pressure, which Test
+    # 28 records as the net head: the servomotor barely moves the power there
+    ("wave travel time 0.1 s", {"penstock_wave_speed_m_s": 1800.0}, (28,),
+     "elastic_water_column", lambda v: v["wave_travel_time_s"], 0.1, 0.15),
     ("wave travel time 1 s", {"penstock_wave_speed_m_s": 180.0}, (2,),
      "elastic_water_column", lambda v: v["wave_travel_time_s"], 1.0, 0.15),
     ("backlash 0.2 %", {"backlash_mm": 0.002 * STROKE_MM}, (3,), "backlash",

@@ -163,3 +163,22 @@ EXTENSION = Extension(
 def finest_segments(wave_travel_time_s: float, step_s: float, most: int = 10) -> int:
     """The most segments (2 to ``most``) whose travel time holds 5 steps (:func:`check`)."""
     return int(np.clip(wave_travel_time_s / (5 * step_s), 2, most))
+
+
+def column_step_s(wave_travel_time_s: float, step_s: float, sample_rate_hz: float,
+                  segments: int = 8) -> float:
+    """The integration step [s] a column of ``wave_travel_time_s`` needs for ``segments``
+    segments (5 steps each, :func:`check`): ``step_s`` if it is fine enough, else the
+    coarsest whole fraction of the sample interval that is (at most 1/64 of it).
+
+    With fewer segments the lumped ladder's modes are too coarse: on a short penstock
+    (Te 0.1 s at a 5 ms step, 3 segments) the misfit of a sweep through the 1/(4 Te)
+    resonance has its minimum far from the true Te, and is not smooth in it.
+    """
+    if wave_travel_time_s >= 5 * segments * step_s * (1 - 1e-9):
+        return step_s
+    interval = 1.0 / sample_rate_hz
+    for k in range(max(1, round(interval / step_s)), 65):
+        if wave_travel_time_s >= 5 * segments * (interval / k) * (1 - 1e-9):
+            return interval / k
+    return interval / 64
