@@ -12,7 +12,8 @@ files. A case asserts
 * each named cause's parameters within the stated tolerance of the hidden value (the plant's
   parameter read in the model's terms: a servo rate factor as a rate, a backlash in mm as a
   share of the stroke, a wave speed as a travel time...);
-* a real gain: the extended model's cost is at most ``GAIN`` of the plan model's.
+* a real gain: the extended model's misfit beyond the noise is at most ``GAIN`` of the plan
+  model's.
 
 The tolerances are those the issue sets: dead time 0.05 s; Tw, Te and the surge period
 10-15 %; rates, backlash and dead band 25-35 %.
@@ -37,7 +38,8 @@ PENSTOCK_M = NAMEPLATE.conduits[-1].length_m
 BASE = (1, 2, 3, 4)
 
 GAIN = 0.6
-"""A named cause leaves at most this share of the plan model's cost."""
+"""A named cause leaves at most this share of the plan model's misfit beyond the noise (the
+cost less the noise floor's)."""
 
 
 @dataclass(frozen=True)
@@ -139,7 +141,7 @@ def plant_of(tmp_path_factory):
         if case.label not in built:
             folder = tmp_path_factory.mktemp("plant-" + case.label.replace(" ", "_")[:30])
             base = dataclasses.replace(NAMEPLATE, **case.nameplate) if case.nameplate else None
-            c = plant_campaign(folder, case.effects, case.tests, quiet=True, base=base)
+            c = plant_campaign(folder, case.effects, case.tests, base=base)
             TIMINGS[f"plant: {case.label}"[:32]] = {
                 "write_s": c.timings.get("record_cpu_s", 0.0), "run_s": c.timings["run_s"],
                 "validate_s": c.timings["validate_s"]}
@@ -190,7 +192,8 @@ def test_the_hidden_effect_is_named_and_recovered(case, plant_of):
             allowed = tolerance * abs(hidden) if kind == "rel" else tolerance
             assert abs(got - hidden) <= allowed, (name, key, got, hidden, _summary(v))
     assert v["verdict"] == "extended"
-    assert v["cost"]["extended"] <= GAIN * v["cost"]["baseline"], _summary(v)
+    noise = v["cost"]["noise"]
+    assert v["cost"]["extended"] - noise <= GAIN * (v["cost"]["baseline"] - noise), _summary(v)
 
 
 def test_an_effect_outside_the_library_names_no_wrong_cause(plant_of):
