@@ -4,6 +4,7 @@ runs the same source): the scalar states come in as a tuple and go out as the ne
 import math
 
 import numpy as np
+import pytest
 
 from campaign.model.extensions import (
     backlash,
@@ -85,3 +86,15 @@ def test_elastic_column_one_pass_is_the_two_pass_step_to_the_bit():
     assert np.array_equal(got, want) and q_in == want[0]
     head, flow = elastic_water_column.output(q, got, 0.85)
     assert head == want[7] and flow == 0.85 * np.sqrt(want[7])
+
+
+def test_a_short_penstock_gets_a_step_fine_enough_for_its_segments():
+    from campaign.model.extensions.elastic_water_column import column_step_s, finest_segments
+
+    # 5 steps per segment, 6 segments: Te 0.1 s needs 3.33 ms, a third of the 10 ms sample
+    assert column_step_s(0.1, 0.005, 100.0) == pytest.approx(0.01 / 3)
+    assert finest_segments(0.1, column_step_s(0.1, 0.005, 100.0)) == 6
+    assert column_step_s(0.05, 0.005, 100.0) == pytest.approx(0.01 / 6)
+    # a step already fine enough is kept, and so is one finer than needed
+    assert column_step_s(0.3, 0.005, 100.0) == 0.005
+    assert column_step_s(0.1, 0.001, 100.0) == 0.001

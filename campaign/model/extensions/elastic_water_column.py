@@ -166,7 +166,7 @@ def finest_segments(wave_travel_time_s: float, step_s: float, most: int = 10) ->
 
 
 def column_step_s(wave_travel_time_s: float, step_s: float, sample_rate_hz: float,
-                  segments: int = 8) -> float:
+                  segments: int = 6) -> float:
     """The integration step [s] a column of ``wave_travel_time_s`` needs for ``segments``
     segments (5 steps each, :func:`check`): ``step_s`` if it is fine enough, else the
     coarsest whole fraction of the sample interval that is (at most 1/64 of it).
