@@ -4,7 +4,7 @@ A local least squares from a default start stops in the nearest minimum: a surge
 period, an elastic penstock's wave travel time and a backlash's width each leave a residual
 with local minima (the wrong side of a resonance, a period too long by a cycle, half the
 width). The diagnosis starts from the best point of a grid over the range
-(:func:`campaign.validation.diagnose.start_grid`). Each case records, from the independent
+(:func:`campaign.validation.trial.start_grid`). Each case records, from the independent
 plant (tests/plant), the one test that shows the effect at one end of the range the issue
 names (a period from 60 to 400 s, a travel time from 0.1 to 1 s, a backlash from 0.2 to 3 %
 of the stroke), and the diagnosis with that hypothesis alone must name it and recover it.

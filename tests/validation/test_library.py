@@ -62,12 +62,13 @@ def test_a_spawned_worker_gets_the_diagnosis_data_once_from_its_initializer():
     from threadpoolctl import threadpool_info, threadpool_limits
 
     from campaign.validation import diagnose as dg
+    from campaign.validation.trial import SHARED
 
     before = {p["filepath"]: p["num_threads"] for p in threadpool_info()}
     try:
         dg._init_worker({"ds": "the dataset"})
-        assert dg._SHARED["ds"] == "the dataset"
+        assert SHARED["ds"] == "the dataset"
         assert all(p["num_threads"] == 1 for p in threadpool_info() if p["user_api"] == "blas")
     finally:
-        dg._SHARED.clear()
+        SHARED.clear()
         threadpool_limits(max(before.values(), default=1))  # as the session had them
