@@ -3,9 +3,9 @@
 A chapter never draws: it adds a :class:`FigureJob` to the :class:`FigureList` with the
 data the figure shows, through the method named after the drawing function of
 :mod:`campaign.report.figures` or :mod:`campaign.report.diagrams` that will draw it. The
-renderer (:func:`campaign.report.render.make_figures`) draws the jobs, in the list's order,
-after the HTML is rendered; the templates lay them out by id. The list's order is the order
-of the table of illustrations.
+renderer (:func:`campaign.report.figure_files.make_figures`) draws the jobs, in the list's
+order, after the HTML is rendered; the templates lay them out by id. The list's order is the
+order of the table of illustrations.
 """
 
 from __future__ import annotations
