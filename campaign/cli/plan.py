@@ -39,11 +39,12 @@ def plan_summary(plan_path: Path) -> dict:
     """Validate a plan and compute what the summary shows (used by ``campaign plan``).
 
     ``warnings`` (and each test's ``stroke_warning``): the tests whose planned initial stroke
-    is more than :data:`campaign.report.planning.STROKE_TOLERANCE_PCT` points from the
-    model's (:func:`campaign.report.planning.stroke_check`), warnings and not errors.
+    is more than :data:`campaign.report.strokes.STROKE_TOLERANCE_PCT` points from the
+    model's (:func:`campaign.report.strokes.stroke_check`), warnings and not errors.
     """
     from ..plan import load_plan
-    from ..report.planning import plan_days, planned_power_mw, stroke_check
+    from ..report.planning import plan_days
+    from ..report.strokes import planned_power_mw, stroke_check
     from ..simulator import initial_conditions
 
     plan = load_plan(plan_path)

@@ -7,82 +7,33 @@ record length (``duration_s``), plus a settling margin (:data:`SETTLING_MARGIN_M
 unit back to a steady state and the record checked), plus its set-up time (``setup_min``). A
 day planned over its hours is flagged on its page.
 
-The order follows the methodology's own rules (:data:`RULES`, printed on the first page):
-
-1. A test with a ``day`` stays on that day; the others fill the days in the order below, each
-   into the first day with room left.
-2. Tests at one gross head together: the reservoir level is not a bench setting, so a day
-   changes head as few times as possible. The plan's gross head (``unit.gross_head_m``, the
-   level expected) first, then the other heads, the nearest to it first (a reservoir's level
-   moves gradually), the lower of two as near.
-3. At one head, the methodology's sequence (:data:`SEQUENCE`): the open-loop frequency
-   steps, frequency ramps, gate-control ramps, the frequency sweep and the sinus (6.3), then
-   the closed-loop load steps (6.4), the tests with the PSS emulation last (6.5).
-4. Of one kind, the tests at the plan's governor settings first, then each other set of
-   settings (feedback, gains) together ("repeat similar tests varying the controller
-   gains").
-5. Small to large amplitude ("start with small amplitude frequency steps and increase
-   amplitudes progressively"; 6.4 likewise for the load steps), by absolute size (a step's
-   amplitude, a ramp's excursion, a sweep's or sinus' crest): a +/- pair of one size
-   together, the negative first ("negative and positive tests").
-6. Ties by the initial power, then by the test's number: the YAML's order never matters.
-
-Each test's planned initial stroke is checked against the model's steady-state stroke at its
-power and head (:func:`stroke_check`): more than :data:`STROKE_TOLERANCE_PCT` percentage
+The order follows the methodology's own rules (:data:`~.planning_order.RULES`, printed on the
+first page), given and applied in :mod:`campaign.report.planning_order`. Each test's planned
+initial stroke is checked against the model's steady-state stroke at its power and head
+(:mod:`campaign.report.strokes`): more than :data:`~.strokes.STROKE_TOLERANCE_PCT` percentage
 points apart is a warning, on the printout and in ``campaign plan``.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
-import math
 import shutil
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..procedures import BY_KIND, PROCEDURES
+from ..procedures import PROCEDURES
 from .errors import ReportError
+from .planning_order import RULES, governor_changes, head_changes, head_m, order_tests
+from .strokes import STROKE_TOLERANCE_PCT, model_strokes, stroke_warnings
 
 SETTLING_MARGIN_MIN = 5.0
 """Margin after each record [min]: the unit settles back, the record is checked. The plan has
 no key for it."""
 
-STROKE_TOLERANCE_PCT = 3.0
-"""Largest difference between a test's planned initial stroke and the model's steady-state
-stroke at its power and head [percentage points of stroke] before a warning. A few points:
-the example's planned strokes are within 1.5 points of the model where the plan's head is
-the methodology's; 7.6 points (76 % planned, 68.4 % from the model at 66 m) is a wrong
-calibration, characteristic or head, to be found before the test, not after it."""
-
 OPEN_LOOP_PANEL = {p.kind: p.panel for p in PROCEDURES if p.kind != "load_step"}
 """The open-loop disturbance's name on the controller panel (its procedure's)."""
-
-SEQUENCE: tuple[str, ...] = (
-    "frequency_step", "frequency_ramp", "gate_ramp", "frequency_sweep", "sinus",
-    "file:frequency", "file:gate", "load_step", "file:load",
-)
-"""The methodology's sequence of disturbances at one head (sections 6.3 and 6.4): frequency
-steps, frequency ramps, gate-control ramps, the sweep, the sinus, then the closed-loop load
-steps; a file's signal after the kinds of what it drives. A kind not listed comes after, in
-the registry's order (:data:`campaign.procedures.PROCEDURES`)."""
-
-RULES: tuple[str, ...] = (
-    "A test with a day in the plan stays on that day; the others fill the first day with "
-    "room, taken in the order below.",
-    "Tests at one gross head together (the reservoir level is not a bench setting): the "
-    "plan's gross head first, then the other heads, the nearest first.",
-    "At one head, the methodology's sequence: frequency steps, frequency ramps, gate-control "
-    "ramps, sweep, sinus (6.3), load steps (6.4), PSS emulation last (6.5).",
-    "Of one kind, the plan's governor settings first, then each other set of settings "
-    "(feedback, gains) together.",
-    "Small to large amplitude (step, ramp excursion, crest), a +/- pair of one size "
-    "together, negative first.",
-    "Ties by initial power, then test number.",
-)
-"""The planning's rules, one line each, as the printout's first page gives them (see the
-module's docstring)."""
 
 _SETTING_FIELDS = (
     ("kp", "Kp", "{}"),
@@ -90,203 +41,6 @@ _SETTING_FIELDS = (
     ("kd_s", "Kd", "{} s"),
     ("derivative_filter_s", "Td", "{} s"),
 )
-
-
-# ----------------------------------------------------------------- the order rules
-
-
-def head_m(plan, test) -> float:
-    """A test's gross head [m]: its operating point's, else the unit's."""
-    return float(test.operating_point.gross_head_m or plan.unit.gross_head_m)
-
-
-def disturbance_size(disturbance) -> float | None:
-    """A disturbance's signed size, in its own unit: a step's amplitude [pu], a ramp's
-    excursion (rate x duration) [pu], a sweep's or a sinus' crest [pu]; None for a file's
-    signal (its size is the file's)."""
-    d = disturbance
-    if getattr(d, "amplitude_pu", None) is not None:
-        return float(d.amplitude_pu)
-    if getattr(d, "rate_pu_per_s", None) is not None:
-        return float(d.rate_pu_per_s) * float(getattr(d, "ramp_duration_s", 1.0))
-    if getattr(d, "crest_pu", None) is not None:
-        return float(d.crest_pu)
-    return None
-
-
-def _stage(test) -> int:
-    d = test.disturbance
-    name = f"file:{d.target}" if d.kind == "file" else d.kind
-    if name in SEQUENCE:
-        return SEQUENCE.index(name)
-    return len(SEQUENCE) + list(BY_KIND).index(d.kind)
-
-
-def governor_changes(plan, test) -> dict:
-    """The settings a test changes from the plan's governor: its ``governor:`` values that
-    differ, and its ``feedback`` when it is not the governor's."""
-    out = {}
-    if test.governor is not None:
-        base = plan.governor.model_dump()
-        out = {k: v for k, v in test.governor.model_dump().items()
-               if v is not None and v != base.get(k)}
-    if test.feedback is not None and test.feedback != plan.governor.feedback:
-        out["feedback"] = test.feedback
-    return out
-
-
-def order_key(plan, test) -> tuple:
-    """A test's place at one head by rules 3-6 (see the module's docstring): PSS emulation,
-    the methodology's sequence, the settings (the plan's first), the absolute size (a
-    +/- pair of one size together, negative first), the initial power, the number."""
-    changes = governor_changes(plan, test)
-    settings = (1, ", ".join(f"{k}={v}" for k, v in sorted(changes.items()))) if changes \
-        else (0, "")
-    size = disturbance_size(test.disturbance)
-    magnitude = math.inf if size is None else round(abs(size), 12)
-    sign = 0 if size is None or size < 0 else 1
-    power = test.operating_point.power_mw
-    return (int(test.pss), _stage(test), settings, magnitude, sign,
-            math.inf if power is None else power, test.number)
-
-
-def order_tests(plan, tests) -> list:
-    """Tests in the planning's order (rules 2-6 of the module's docstring): grouped by gross
-    head, the plan's gross head first, then the others by their distance from it (the lower
-    of two as far), each group by :func:`order_key`. The same tests in any order give the
-    same list.
-
-    Parameters
-    ----------
-    plan : Plan
-        The plan (its unit's gross head and governor).
-    tests : iterable of Test
-        The tests to order (a day's, or all of the plan's).
-
-    Returns
-    -------
-    list of Test
-    """
-    h0 = round(float(plan.unit.gross_head_m), 3)
-    groups: dict[float, list] = {}
-    for t in sorted(tests, key=lambda t: order_key(plan, t)):
-        groups.setdefault(round(head_m(plan, t), 3), []).append(t)
-    heads = sorted(groups, key=lambda h: (abs(h - h0), h))
-    return [t for h in heads for t in groups[h]]
-
-
-def head_changes(plan, tests) -> int:
-    """How many times the gross head changes along tests in their order."""
-    heads = [round(head_m(plan, t), 3) for t in tests]
-    return sum(a != b for a, b in zip(heads, heads[1:], strict=False))
-
-
-# ----------------------------------------------------------------- the stroke check
-
-
-@dataclass(frozen=True)
-class StrokeWarning:
-    """A test whose planned initial stroke and the model's differ by more than the tolerance.
-
-    Attributes
-    ----------
-    test : int
-        The test's number.
-    planned_pct, model_pct : float
-        The plan's initial stroke and the model's steady-state stroke at the test's power
-        and head [%].
-    power_mw, gross_head_m : float
-        The operating point the model's stroke is for.
-    tolerance_pct : float
-        The accepted difference [percentage points].
-    """
-
-    test: int
-    planned_pct: float
-    model_pct: float
-    power_mw: float
-    gross_head_m: float
-    tolerance_pct: float
-
-    @property
-    def difference_pct(self) -> float:
-        """Planned minus model [percentage points]."""
-        return self.planned_pct - self.model_pct
-
-    @property
-    def short(self) -> str:
-        """The warning beside the test's row (which gives both strokes): what to do."""
-        return (f"{abs(self.difference_pct):.1f} points from the model's: check the stroke "
-                "calibration or the characteristic before the test")
-
-    @property
-    def text(self) -> str:
-        """The warning in one sentence: the test, both strokes, what to do."""
-        return (f"Test #{self.test}: planned initial stroke {self.planned_pct:.1f} %, model "
-                f"{self.model_pct:.1f} % at {self.power_mw:g} MW and {self.gross_head_m:g} m "
-                f"gross head ({abs(self.difference_pct):.1f} points apart, more than "
-                f"{self.tolerance_pct:g}): check the stroke calibration or the turbine "
-                "characteristic before the test")
-
-
-def stroke_check(test: int, planned_pct: float | None, model_pct: float, power_mw: float,
-                 gross_head_m: float, tolerance_pct: float = STROKE_TOLERANCE_PCT
-                 ) -> StrokeWarning | None:
-    """The warning of a test whose planned initial stroke is more than ``tolerance_pct``
-    points from the model's, or None.
-
-    Parameters
-    ----------
-    test : int
-        The test's number.
-    planned_pct : float or None
-        The plan's initial stroke [%] (``operating_point.stroke_pct``); None: nothing to check.
-    model_pct : float
-        The model's steady-state stroke at the test's power and head [%]
-        (:func:`campaign.model.steady_state.initial_conditions`).
-    power_mw, gross_head_m : float
-        The operating point [MW], [m], for the text.
-    tolerance_pct : float
-        The accepted difference [percentage points] (:data:`STROKE_TOLERANCE_PCT`).
-    """
-    if planned_pct is None or abs(planned_pct - model_pct) <= tolerance_pct:
-        return None
-    return StrokeWarning(test, float(planned_pct), float(model_pct), float(power_mw),
-                         float(gross_head_m), float(tolerance_pct))
-
-
-def model_strokes(plan) -> dict:
-    """Each test's initial conditions from the model, by number
-    (:func:`campaign.model.steady_state.initial_conditions`).
-
-    Raises
-    ------
-    SimulationError
-        An operating point the model cannot reach.
-    """
-    from ..model.steady_state import initial_conditions
-
-    return {t.number: initial_conditions(plan, t)[0] for t in plan.tests}
-
-
-def planned_power_mw(test, ic) -> float:
-    """The test's P0 as the plan gives it (the model's when the plan gives a stroke only)."""
-    power = test.operating_point.power_mw
-    return ic.power_mw if power is None else power
-
-
-def stroke_warnings(plan, initial=None) -> list[StrokeWarning]:
-    """The stroke warnings of a plan's tests, in the plan's order (see :func:`stroke_check`);
-    ``initial``: their initial conditions by number, if computed already."""
-    initial = initial or model_strokes(plan)
-    out = []
-    for t in plan.tests:
-        ic = initial[t.number]
-        w = stroke_check(t.number, ic.stroke_pct_planned, ic.stroke_pct,
-                         planned_power_mw(t, ic), ic.gross_head_m)
-        if w is not None:
-            out.append(w)
-    return out
 
 
 # ----------------------------------------------------------------- the days
@@ -344,10 +98,11 @@ def estimate(test, settling_min: float = SETTLING_MARGIN_MIN) -> PlannedTest:
 
 
 def plan_days(plan, settling_min: float = SETTLING_MARGIN_MIN) -> list[Day]:
-    """Place the plan's tests on its days and order each day (rules of the module's
-    docstring): the tests with a day on it, the others in :func:`order_tests`' order each
-    into the first day with room (else the day with the most room left, flagged over its
-    hours), then each day in :func:`order_tests`' order, timed from 0:00."""
+    """Place the plan's tests on its days and order each day (rules of
+    :mod:`campaign.report.planning_order`): the tests with a day on it, the others in
+    :func:`~.planning_order.order_tests`' order each into the first day with room (else the
+    day with the most room left, flagged over its hours), then each day in
+    :func:`~.planning_order.order_tests`' order, timed from 0:00."""
     c = plan.campaign
     days = [Day(i + 1, c.start_date + _dt.timedelta(days=i), c.hours_per_day)
             for i in range(c.days)]
@@ -529,7 +284,7 @@ def render_planning(plan_path, out_pdf, templates_dir=None, keep_html: bool = Fa
     Returns
     -------
     ReportOutput
-        With the stroke warnings (:func:`stroke_warnings`' texts) as its ``warnings``.
+        With the stroke warnings (:func:`~.strokes.stroke_warnings`' texts) as its ``warnings``.
 
     Raises
     ------

@@ -15,19 +15,19 @@ from campaign.plan import load_plan
 from campaign.report import render_planning
 from campaign.report.planning import (
     RECORD_COLUMNS,
-    RULES,
     SETTLING_MARGIN_MIN,
-    STROKE_TOLERANCE_PCT,
-    disturbance_size,
     estimate,
     governor_settings,
+    plan_days,
+)
+from campaign.report.planning_order import (
+    RULES,
+    disturbance_size,
     head_changes,
     head_m,
     order_tests,
-    plan_days,
-    stroke_check,
-    stroke_warnings,
 )
+from campaign.report.strokes import STROKE_TOLERANCE_PCT, stroke_check, stroke_warnings
 
 from .conftest import example_data, write_plan
 
