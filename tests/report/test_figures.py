@@ -8,6 +8,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from campaign.report import characteristic_plots as K
+from campaign.report import comparison_plots as C
 from campaign.report import diagrams
 from campaign.report import figures as F
 from campaign.report.render import LocalFetcher
@@ -44,8 +46,8 @@ def test_time_axes_carry_units(make):
 
 def test_bode_axes():
     f = np.geomspace(0.01, 5, 50)
-    c = F.BodeCurve("gate", f, 1 / (1 + f), -np.degrees(np.arctan(f)), np.where(f > 3, 0.5, 1.0))
-    fig = F.bode([c], resonance_hz=1.3)
+    c = C.BodeCurve("gate", f, 1 / (1 + f), -np.degrees(np.arctan(f)), np.where(f > 3, 0.5, 1.0))
+    fig = C.bode([c], resonance_hz=1.3)
     (g_x, g_y), (p_x, p_y) = labels(fig)
     assert g_y.startswith("Gain [dB") and p_y == "Phase [deg]" and p_x == "Frequency [Hz]"
     assert fig.axes[0].get_xscale() == "log"
@@ -167,7 +169,7 @@ def test_every_figure_function_labels_its_axes_with_the_unit(label, unit_text):
     for fig in (F.time_plot([s], axis, start_s=1.0, zoom=(0.5, 4.0, "First 3 s")),
                 F.power_with_water_hammer([s], 1.0, None, ylabel=axis),
                 F.stacked_time_plot([([s], axis), ([s], axis)], start_s=1.0),
-                F.overlay_plot([F.Overlay(s, [F.Series("model", t, np.tanh(t - 1.1))])],
+                C.overlay_plot([C.Overlay(s, [F.Series("model", t, np.tanh(t - 1.1))])],
                                axis, start_s=1.0, zoom=(0.5, 4.0, "First 3 s"))):
         ylabels = [y for _, y in labels(fig) if y and y != "[pu]"]
         assert ylabels and all(f"[{unit_text}]" in y for y in ylabels), ylabels
@@ -177,7 +179,7 @@ def test_the_legend_is_above_the_axes_never_over_the_data():
     t = np.linspace(0, 20, 2001)
     series = [F.Series(f"curve {k}", t, np.tanh(t - k)) for k in range(6)]
     for fig in (F.time_plot(series, "Stroke [pu]", zoom=(0.0, 5.0, "First 5 s")),
-                F.overlay_plot([F.Overlay(series[0], series[1:])], "Stroke [pu]", 1.0)):
+                C.overlay_plot([C.Overlay(series[0], series[1:])], "Stroke [pu]", 1.0)):
         fig.canvas.draw()
         (legend,) = fig.legends
         box = legend.get_window_extent()
@@ -191,16 +193,16 @@ def test_overlay_residuals_are_the_record_less_the_model():
     t = np.arange(0, 30, 0.01)
     model = 0.78 + 0.06 * (1 - np.exp(-np.maximum(t - 5, 0) / 3))
     measured = model + 0.01
-    o = F.Overlay(F.Series("Test", t, measured), [F.Series("Plan's model", t, model)])
-    (r,) = F.residuals(o)
+    o = C.Overlay(F.Series("Test", t, measured), [F.Series("Plan's model", t, model)])
+    (r,) = C.residuals(o)
     np.testing.assert_allclose(r.values, 0.01, atol=1e-12)
     # the changes from the initial level: an initial offset (a classical model's stroke)
     # leaves no residual
-    offset = F.Overlay(F.Series("Test", t, model),
+    offset = C.Overlay(F.Series("Test", t, model),
                        [F.Series("Classical model", t, model + 0.105)])
-    (r,) = F.residuals(offset, deviation_start_s=5.0)
+    (r,) = C.residuals(offset, deviation_start_s=5.0)
     np.testing.assert_allclose(r.values, 0.0, atol=1e-12)
-    fig = F.overlay_plot([offset], F.Axis("Gate stroke change [%]", 100.0), start_s=5.0,
+    fig = C.overlay_plot([offset], F.Axis("Gate stroke change [%]", 100.0), start_s=5.0,
                          deviation=True)
     main, residual = fig.axes[:2]
     assert residual.get_ylabel() == "Residual [%]"
@@ -222,7 +224,7 @@ def test_a_filtered_overlay_draws_the_raw_record_light_behind_and_filters_the_re
     filt = lambda y: butterworth_lowpass(y, 100.0, 0.5, 5)  # noqa: E731
     o = record_overlay("gate", "Test", t, measured, [F.Series("Plan's model", t, model)], filt)
     assert o.filtered is not None and o.measured.label == "Test, raw"
-    (r,) = F.residuals(o)
+    (r,) = C.residuals(o)
     # the noise is filtered out of the residual, and the step at 5 s leaves no artefact
     inner = (t > 2) & (t < 38)
     assert np.abs(r.values[inner]).max() < 0.002 < np.abs(measured - model).max() / 5
@@ -230,11 +232,11 @@ def test_a_filtered_overlay_draws_the_raw_record_light_behind_and_filters_the_re
     from campaign.report.chapters.test_figures import test_filter
 
     view = test_filter(SimpleNamespace(filter_order=5, filter_cutoff_hz=0.5), 100.0)
-    (r,) = F.residuals(record_overlay("gate", "Test", t, measured,
+    (r,) = C.residuals(record_overlay("gate", "Test", t, measured,
                                       [F.Series("Plan's model", t, model)], view))
     assert np.isnan(r.values[t < 2.0]).all() and np.isnan(r.values[t > 38.0]).all()
     assert np.isfinite(r.values[inner]).all()
-    fig = F.overlay_plot([o], "Stroke [pu]", start_s=5.0)
+    fig = C.overlay_plot([o], "Stroke [pu]", start_s=5.0)
     labels_drawn = [line.get_label() for line in fig.axes[0].get_lines()]
     assert "_Test, raw" in labels_drawn and "Test, filtered" in labels_drawn
 
@@ -317,7 +319,7 @@ def test_a_noisy_record_is_seen_filtered_with_the_raw_behind_and_raw_in_the_zoom
 
 def test_a_characteristic_is_drawn_in_engineering_units_with_its_base():
     g = np.linspace(0, 1, 11)
-    fig = F.characteristic(g, [("polynomial", 0.9 * g, "#000000", "-")],
+    fig = K.characteristic(g, [("polynomial", 0.9 * g, "#000000", "-")],
                            [("run", np.array([0.5]), np.array([0.45]))],
                            "Servomotor stroke G [%]", "Power P [MW]", x_per_pu=100.0,
                            y_per_pu=95.0, y_pu_label="(1 pu = 95 MW)")

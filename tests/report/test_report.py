@@ -227,8 +227,9 @@ def test_one_colour_per_signal_in_every_figure_of_the_report(trimmed_report):
     from campaign.report.chapters.figure_list import FigureList
     from campaign.report.chapters.model_curves import ModelCurves
     from campaign.report.chapters.tests import tests_chapter
+    from campaign.report.comparison_plots import BodeCurve, Overlay
     from campaign.report.discussion import parse_discussion
-    from campaign.report.figures import BodeCurve, Overlay, Series
+    from campaign.report.figures import Series
     from campaign.report.style import SIGNAL_COLORS
     from campaign.run_folder import open_run
 

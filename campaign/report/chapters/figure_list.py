@@ -2,10 +2,11 @@
 
 A chapter never draws: it adds a :class:`FigureJob` to the :class:`FigureList` with the
 data the figure shows, through the method named after the drawing function of
-:mod:`campaign.report.figures` or :mod:`campaign.report.diagrams` that will draw it. The
-renderer (:func:`campaign.report.figure_files.make_figures`) draws the jobs, in the list's
-order, after the HTML is rendered; the templates lay them out by id. The list's order is the
-order of the table of illustrations.
+:mod:`campaign.report.figures`, :mod:`campaign.report.comparison_plots`,
+:mod:`campaign.report.characteristic_plots` or :mod:`campaign.report.diagrams` that will draw
+it. The renderer (:func:`campaign.report.figure_files.make_figures`) draws the jobs, in the
+list's order, after the HTML is rendered; the templates lay them out by id. The list's order
+is the order of the table of illustrations.
 """
 
 from __future__ import annotations
@@ -17,9 +18,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...signals import BY_NAME
-from .. import diagrams
+from .. import characteristic_plots, comparison_plots, diagrams
 from .. import figures as F
-from ..figures import Axis, BodeCurve, Overlay, Series
+from ..comparison_plots import BodeCurve, Overlay
+from ..figures import Axis, Series
 from ..style import signal_color
 
 __all__ = ["Axis", "BodeCurve", "FigureJob", "FigureList", "Overlay", "Series", "axis_of",
@@ -142,21 +144,23 @@ class FigureList:
         return self._add(fid, caption, F.stacked_time_plot, args, kwargs)
 
     def overlay_plot(self, fid, caption, *args, **kwargs) -> FigureJob:
-        """See :func:`campaign.report.figures.overlay_plot`."""
-        return self._add(fid, caption, F.overlay_plot, args, kwargs)
+        """See :func:`campaign.report.comparison_plots.overlay_plot`."""
+        return self._add(fid, caption, comparison_plots.overlay_plot, args, kwargs)
 
     def bode(self, fid, caption, *args, **kwargs) -> FigureJob:
-        """See :func:`campaign.report.figures.bode`."""
-        return self._add(fid, caption, F.bode, args, kwargs)
+        """See :func:`campaign.report.comparison_plots.bode`."""
+        return self._add(fid, caption, comparison_plots.bode, args, kwargs)
 
     # characteristics (Figures 2-4 and 7), narrow
     def characteristic(self, fid, caption, *args, **kwargs) -> FigureJob:
-        """See :func:`campaign.report.figures.characteristic`."""
-        return self._add(fid, caption, F.characteristic, args, kwargs, size="narrow")
+        """See :func:`campaign.report.characteristic_plots.characteristic`."""
+        return self._add(fid, caption, characteristic_plots.characteristic, args, kwargs,
+                         size="narrow")
 
     def servo_characteristic(self, fid, caption, *args, **kwargs) -> FigureJob:
-        """See :func:`campaign.report.figures.servo_characteristic`."""
-        return self._add(fid, caption, F.servo_characteristic, args, kwargs, size="narrow")
+        """See :func:`campaign.report.characteristic_plots.servo_characteristic`."""
+        return self._add(fid, caption, characteristic_plots.servo_characteristic, args, kwargs,
+                         size="narrow")
 
     # block diagrams (Figures 1, 5 and 6)
     def turbine_diagram(self, fid, caption, *args, **kwargs) -> FigureJob:

@@ -34,7 +34,8 @@ from __future__ import annotations
 import numpy as np
 
 from ...procedures import drive, figure_kinds
-from ..figures import Overlay, Series
+from ..comparison_plots import Overlay
+from ..figures import Series
 from ..style import MODEL_COLORS, MODEL_DASHES, signal_color
 from .figure_list import BodeCurve, FigureJob, FigureList, axis_of, signal_series
 from .model_curves import estimated_mechanical_power
