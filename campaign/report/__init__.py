@@ -2,10 +2,12 @@
 
 Rendered in steps: the context from the run's results (:mod:`.context`, built chapter by
 chapter in :mod:`.chapters`), the figures of its figure list (:mod:`.figures`,
-:mod:`.diagrams`, one house style in :mod:`.style`), the HTML from jinja2 templates
-(``campaign.templates``, or a user's folder in front of them), the PDF through weasyprint
-(:mod:`.render`). The engineer's discussion lives in the run folder
-(:mod:`.discussion`).
+:mod:`.comparison_plots`, :mod:`.characteristic_plots`, :mod:`.diagrams`, one house style in
+:mod:`.style`; their files written by :mod:`.figure_files`), the HTML from jinja2 templates
+(``campaign.templates``, or a user's folder in front of them; its contents read by
+:mod:`.contents`), the PDF through weasyprint (:mod:`.render`). The engineer's discussion
+lives in the run folder (:mod:`.discussion`). The daily planning is :mod:`.planning`, with
+its order rules in :mod:`.planning_order` and its stroke check in :mod:`.strokes`.
 """
 
 from .errors import ReportError
