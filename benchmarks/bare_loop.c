@@ -24,7 +24,7 @@ enum {
     DT, MODE, EMULATION, TURBINE, KP, KI, KD_OVER_TD, A_TD, R, FB, A_PT, A_TF, DB, UMIN, UMAX,
     REF0, KV, A_TV, VALVE_TABLE, OPEN_RATE, CLOSE_RATE, GMIN, GMAX, DEAD_STEPS, BACKLASH, A_PL,
     A_FL, TAIL_K, A_TAIL, TW, PHI, HG, A12, AB22, AT, QNL, G0, Q0, H0, P0, ELASTIC, NSEG, L_SEG,
-    C_SEG, PHI_SEG, L_FIRST, SURGE, TW_TUN, PHI_TUN, CS, H2, KS, DG, W0, A_PE, T_PM, A_PM, DL, DPM, FMIN,
+    C_SEG, PHI_SEG, L_FIRST, SEG_SUBSTEPS, DT_SEG_SUBSTEP, SURGE, TW_TUN, PHI_TUN, CS, H2, KS, DG, W0, A_PE, T_PM, A_PM, DL, DPM, FMIN,
     FMAX, PSS, NBANDS, PSS_LIMIT, KA, A_EXC, NP, DKIND, START, DF0, DP0, N_PARAMS
 };
 enum { N_OUT = 11, BAND_WIDTH = 6, MAX_SEG = 64 };
@@ -194,6 +194,8 @@ full_body(const double *p, const double *bands, const double *dpar,
     const long nseg = (long)p[NSEG];
     const double l_seg = p[L_SEG], c_seg = p[C_SEG], phi_seg = p[PHI_SEG];
     const double l_first = p[L_FIRST];  /* the first segment's, with the rigid intake's */
+    const long sub = (long)p[SEG_SUBSTEPS];
+    const double dt_sub = p[DT_SEG_SUBSTEP];
     const double tw_tun = p[TW_TUN], phi_tun = p[PHI_TUN], cs = p[CS];
     const double h2 = p[H2], ks = p[KS], dg = p[DG], w0 = p[W0], a_pe = p[A_PE];
     const double t_pm = p[T_PM], a_pm = p[A_PM];
@@ -325,17 +327,19 @@ full_body(const double *p, const double *bands, const double *dpar,
 
         /* elastic penstock from the surge tank */
         double h_in = h_tank - tail;
-        for (long i = 0; i < nseg; i++) {
-            double hu = i == 0 ? h_in : hn[i - 1];
-            qn[i] += dt / (i == 0 ? l_first : l_seg) * (hu - hn[i] - phi_seg * qn[i] * fabs(qn[i]));
+        for (long m = 0; m < sub; m++) {  /* the column's sub-steps of dt_sub */
+            for (long i = 0; i < nseg; i++) {
+                double hu = i == 0 ? h_in : hn[i - 1];
+                qn[i] += dt_sub / (i == 0 ? l_first : l_seg) * (hu - hn[i] - phi_seg * qn[i] * fabs(qn[i]));
+            }
+            for (long i = 0; i < nseg - 1; i++)
+                hn[i] += dt_sub / c_seg * (qn[i] - qn[i + 1]);
+            double hl = hn[nseg - 1] > 1e-9 ? hn[nseg - 1] : 1e-9;
+            double sq = sqrt(hl);
+            double fh = (qn[nseg - 1] - qg * sq) / (0.5 * c_seg);
+            double dfh = -qg / (2.0 * sq * 0.5 * c_seg);
+            hn[nseg - 1] = hl + dt_sub * fh / (1.0 - dt_sub * dfh);
         }
-        for (long i = 0; i < nseg - 1; i++)
-            hn[i] += dt / c_seg * (qn[i] - qn[i + 1]);
-        double hl = hn[nseg - 1] > 1e-9 ? hn[nseg - 1] : 1e-9;
-        double sq = sqrt(hl);
-        double fh = (qn[nseg - 1] - qg * sq) / (0.5 * c_seg);
-        double dfh = -qg / (2.0 * sq * 0.5 * c_seg);
-        hn[nseg - 1] = hl + dt * fh / (1.0 - dt * dfh);
         /* headrace tunnel and tank, tailwater */
         q_tun += dt / tw_tun * (hg - h_tank - phi_tun * q_tun * fabs(q_tun));
         h_tank += dt / cs * (q_tun - qn[0]);

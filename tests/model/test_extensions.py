@@ -4,7 +4,6 @@ runs the same source): the scalar states come in as a tuple and go out as the ne
 import math
 
 import numpy as np
-import pytest
 
 from campaign.model.extensions import (
     backlash,
@@ -14,7 +13,18 @@ from campaign.model.extensions import (
     surge_tank,
     tailwater_rise,
 )
-from campaign.model.extensions.elastic_water_column import C_SEG, L_FIRST, L_SEG, NSEG, PHI_SEG
+from campaign.model.extensions.elastic_water_column import (
+    C_SEG,
+    DT_C,
+    DT_L,
+    DT_L_FIRST,
+    DT_SUB,
+    L_FIRST,
+    L_SEG,
+    NSEG,
+    PHI_SEG,
+    SUB,
+)
 from campaign.model.extensions.surge_tank import CS, DT_CS, DT_TW, HG, ON, PHI_TUN, TW_TUN
 
 
@@ -76,8 +86,9 @@ def _two_pass_advance(q, s, dt, h_in, qg):
 
 
 def test_elastic_column_one_pass_is_the_two_pass_step_to_the_bit():
-    # ..., dt / L, dt / C, the first segment's L (with a rigid intake's 0.1) and dt / it
-    q = (1.0, 4.0, 0.3, 0.02, 0.001, 0.001 / 0.3, 0.001 / 0.02, 0.4, 0.001 / 0.4)
+    # ..., dt / L, dt / C, the first segment's L (with a rigid intake's 0.1) and dt / it, one
+    # sub-step of dt
+    q = (1.0, 4.0, 0.3, 0.02, 0.001, 0.001 / 0.3, 0.001 / 0.02, 0.4, 0.001 / 0.4, 1.0, 0.001)
     rng = np.random.default_rng(3)
     s = np.concatenate([0.8 + 0.01 * rng.standard_normal(4), 1.0 + 0.01 * rng.standard_normal(4)])
     want = _two_pass_advance(q, s, 0.001, 1.02, 0.85)
@@ -88,13 +99,32 @@ def test_elastic_column_one_pass_is_the_two_pass_step_to_the_bit():
     assert head == want[7] and flow == 0.85 * np.sqrt(want[7])
 
 
-def test_a_short_penstock_gets_a_step_fine_enough_for_its_segments():
-    from campaign.model.extensions.elastic_water_column import column_step_s, finest_segments
+def test_a_short_penstock_is_sub_stepped_to_hold_its_segments():
+    from campaign.model.extensions.elastic_water_column import finest_segments, substeps
 
-    # 5 steps per segment, 6 segments: Te 0.1 s needs 3.33 ms, a third of the 10 ms sample
-    assert column_step_s(0.1, 0.005, 100.0) == pytest.approx(0.01 / 3)
-    assert finest_segments(0.1, column_step_s(0.1, 0.005, 100.0)) == 6
-    assert column_step_s(0.05, 0.005, 100.0) == pytest.approx(0.01 / 6)
-    # a step already fine enough is kept, and so is one finer than needed
-    assert column_step_s(0.3, 0.005, 100.0) == 0.005
-    assert column_step_s(0.1, 0.001, 100.0) == 0.001
+    # at least 6 segments; each segment's travel time holds 5 sub-steps
+    assert finest_segments(0.1, 0.005) == 6 and substeps(0.1, 6, 0.005) == 2
+    assert finest_segments(0.05, 0.005) == 6 and substeps(0.05, 6, 0.005) == 3
+    # a step fine enough: as many segments as hold 5 steps (up to 10), no sub-steps
+    assert finest_segments(0.3, 0.005) == 10 and substeps(0.3, 10, 0.005) == 1
+    assert finest_segments(0.05, 0.001) == 10 and substeps(0.05, 10, 0.001) == 1
+
+
+def test_a_sub_stepped_column_is_the_column_at_the_finer_step():
+    """Two sub-steps of 0.5 ms are two steps of 0.5 ms: the same state to the bit."""
+    n, dt = 4, 0.001
+    base = [1.0, n, 0.3, 0.02, 0.001, 0.0, 0.0, 0.35, 0.0, 1.0, 0.0]
+
+    def q(step, m):
+        v = list(base)
+        v[DT_L], v[DT_C], v[DT_L_FIRST] = step / v[L_SEG], step / v[C_SEG], step / v[L_FIRST]
+        v[SUB], v[DT_SUB] = m, step
+        return tuple(v)
+
+    s0 = np.array([0.8] * n + [1.0, 0.99, 0.98, 0.97])
+    once = s0.copy()
+    elastic_water_column.advance(q(dt / 2, 2), once, dt, 1.01, 0.8)
+    twice = s0.copy()
+    for _ in range(2):
+        elastic_water_column.advance(q(dt / 2, 1), twice, dt / 2, 1.01, 0.8)
+    assert np.array_equal(once, twice)

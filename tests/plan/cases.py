@@ -356,13 +356,13 @@ BAD_PLANS = [
         "elastic_segments_too_fine",
         replace(
             "steady_state:\n",
-            "extensions:\n  elastic_water_column: {wave_travel_time_s: 0.05, segments: 20}\n\n"
+            "extensions:\n  elastic_water_column: {wave_travel_time_s: 0.002, segments: 64}\n\n"
             "steady_state:\n",
         ),
         "extensions.elastic_water_column.segments",
-        (r"segments: 20", 0),
-        r"20 segments of 0.0025 s travel time each are too fine for simulation.step_s 0.001 s; "
-        r"expected a segment's travel time of at least 5 steps \(0.005 s\)",
+        (r"segments: 64", 0),
+        r"64 segments of 3.125e-05 s travel time each need 160 sub-steps of simulation.step_s "
+        r"0.001 s; expected at most 100: fewer segments or a smaller step_s",
     ),
     BadPlan(
         "no_water_starting_time",

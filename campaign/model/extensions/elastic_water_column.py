@@ -14,6 +14,8 @@ when the unit gives its Tw without conduits, or only one. ``rigid_share`` says o
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydantic import Field
 
@@ -21,8 +23,13 @@ from ..jit import compiled
 from .base import IGNORED, Extension, Section
 
 # slots; the step over a segment's inertia and storage, dt / L and dt / C, packed (a division
-# at every step kept the divider busy); the first segment's inertia holds the rigid intake's
-ON, NSEG, L_SEG, C_SEG, PHI_SEG, DT_L, DT_C, L_FIRST, DT_L_FIRST = range(9)
+# at every step kept the divider busy); the first segment's inertia holds the rigid
+# intake's; a column whose segments are shorter than 5 steps is advanced in SUB sub-steps of
+# DT_SUB each (the rest of the loop keeps its step), the dt / L-type slots over one sub-step
+ON, NSEG, L_SEG, C_SEG, PHI_SEG, DT_L, DT_C, L_FIRST, DT_L_FIRST, SUB, DT_SUB = range(11)
+SUBSTEP_SEGMENT = 5
+"""Sub-steps a segment's travel time holds at least (the explicit step's margin)."""
+MOST_SUBSTEPS = 100
 
 
 class ElasticWaterColumn(Section):
@@ -51,7 +58,7 @@ def rigid_share(value, unit) -> float:
 
 def pack(value, k):
     if value is None:
-        return (0.0,) * 9
+        return (0.0,) * 11
     n = value.segments
     tw = k.water_starting_time_s
     tw_rigid = rigid_share(value, k.plan.unit) * tw
@@ -59,8 +66,17 @@ def pack(value, k):
     l_seg = tp / n
     c_seg = value.wave_travel_time_s**2 / (tp * n)
     l_first = l_seg + tw_rigid
-    return (1.0, n, l_seg, c_seg, k.penstock_loss_pu / n, k.dt_s / l_seg, k.dt_s / c_seg,
-            l_first, k.dt_s / l_first)
+    m = substeps(value.wave_travel_time_s, n, k.dt_s)
+    dt = k.dt_s / m
+    return (1.0, n, l_seg, c_seg, k.penstock_loss_pu / n, dt / l_seg, dt / c_seg,
+            l_first, dt / l_first, m, dt)
+
+
+def substeps(wave_travel_time_s: float, segments: int, step_s: float) -> int:
+    """The sub-steps of one step that give each segment's travel time ``SUBSTEP_SEGMENT`` of
+    them (1 when the step is fine enough)."""
+    need = SUBSTEP_SEGMENT * segments * step_s / wave_travel_time_s
+    return max(1, math.ceil(need - 1e-9))
 
 
 def initial_state(packed, k):
@@ -92,34 +108,38 @@ def output(q, s, qg):
 
 @compiled
 def advance(q, s, dt, h_in, qg):
-    """One step of the segments' flows ``s[:n]`` and heads ``s[n:]``; the inlet flow after it."""
+    """One step of the segments' flows ``s[:n]`` and heads ``s[n:]`` (in ``SUB`` sub-steps);
+    the inlet flow after it."""
     n = int(q[NSEG])
-    dt_l = q[DT_L]  # dt / L_SEG
+    dt_l = q[DT_L]  # dt / L_SEG, dt a sub-step
     dt_c = q[DT_C]  # dt / C_SEG
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
-    # one pass: segment i's flow from the heads at its ends (before the step), then the head
-    # between segments i - 1 and i from their new flows; each value is read and written once
-    h_up = h_in  # the head upstream of segment i, before the step
-    q_up = 0.0  # the new flow of segment i - 1
-    for i in range(n):
-        h_down = s[n + i]
-        q_i = s[i]
-        # the first segment's inertia holds the rigid intake's
-        q_i += (q[DT_L_FIRST] if i == 0 else dt_l) * (h_up - h_down - phi_seg * q_i * abs(q_i))
-        s[i] = q_i
-        if i > 0:
-            h_up += dt_c * (q_up - q_i)
-            s[n + i - 1] = h_up
-        h_up = h_down
-        q_up = q_i
-    # turbine node, half a segment's storage, linearly implicit
-    last = h_up
-    hl = last if last > 1e-9 else 1e-9
-    sq = np.sqrt(hl)
-    fh = (q_up - qg * sq) / (0.5 * c_seg)
-    dfh = -qg / (2.0 * sq * 0.5 * c_seg)
-    s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+    dt = q[DT_SUB]
+    for _ in range(int(q[SUB])):
+        # one pass: segment i's flow from the heads at its ends (before the step), then the
+        # head between segments i - 1 and i from their new flows; each value is read and
+        # written once
+        h_up = h_in  # the head upstream of segment i, before the step
+        q_up = 0.0  # the new flow of segment i - 1
+        for i in range(n):
+            h_down = s[n + i]
+            q_i = s[i]
+            # the first segment's inertia holds the rigid intake's
+            q_i += (q[DT_L_FIRST] if i == 0 else dt_l) * (h_up - h_down - phi_seg * q_i * abs(q_i))
+            s[i] = q_i
+            if i > 0:
+                h_up += dt_c * (q_up - q_i)
+                s[n + i - 1] = h_up
+            h_up = h_down
+            q_up = q_i
+        # turbine node, half a segment's storage, linearly implicit
+        last = h_up
+        hl = last if last > 1e-9 else 1e-9
+        sq = np.sqrt(hl)
+        fh = (q_up - qg * sq) / (0.5 * c_seg)
+        dfh = -qg / (2.0 * sq * 0.5 * c_seg)
+        s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
     return s[0]
 
 
@@ -127,13 +147,13 @@ def check(value, plan):
     if value is None:
         return None
     step_s = plan.simulation.step_s
-    seg_s = value.wave_travel_time_s / value.segments
-    if seg_s < 5 * step_s:
+    m = substeps(value.wave_travel_time_s, value.segments, step_s)
+    if m > MOST_SUBSTEPS:
         return (
             f"extensions.elastic_water_column.segments: {value.segments} segments of "
-            f"{seg_s:.4g} s travel time each are too fine for simulation.step_s "
-            f"{step_s:g} s; expected a segment's travel time of at least "
-            f"5 steps ({5 * step_s:g} s): fewer segments or a smaller step_s"
+            f"{value.wave_travel_time_s / value.segments:.4g} s travel time each need {m} "
+            f"sub-steps of simulation.step_s {step_s:g} s; expected at most {MOST_SUBSTEPS}: "
+            "fewer segments or a smaller step_s"
         )
     return None
 
@@ -143,7 +163,7 @@ EXTENSION = Extension(
     annotation=ElasticWaterColumn | None,
     field=Field(None),
     slots=("ELASTIC", "NSEG", "L_SEG", "C_SEG", "PHI_SEG", "DT_L_SEG", "DT_C_SEG", "L_FIRST",
-           "DT_L_FIRST"),
+           "DT_L_FIRST", "SEG_SUBSTEPS", "DT_SEG_SUBSTEP"),
     pack=pack,
     point="conduit",
     functions={"active": active, "output": output, "advance": advance},
@@ -160,25 +180,11 @@ EXTENSION = Extension(
 )
 
 
-def finest_segments(wave_travel_time_s: float, step_s: float, most: int = 10) -> int:
-    """The most segments (2 to ``most``) whose travel time holds 5 steps (:func:`check`)."""
-    return int(np.clip(wave_travel_time_s / (5 * step_s), 2, most))
-
-
-def column_step_s(wave_travel_time_s: float, step_s: float, sample_rate_hz: float,
-                  segments: int = 6) -> float:
-    """The integration step [s] a column of ``wave_travel_time_s`` needs for ``segments``
-    segments (5 steps each, :func:`check`): ``step_s`` if it is fine enough, else the
-    coarsest whole fraction of the sample interval that is (at most 1/64 of it).
-
-    With fewer segments the lumped ladder's modes are too coarse: on a short penstock
-    (Te 0.1 s at a 5 ms step, 3 segments) the misfit of a sweep through the 1/(4 Te)
-    resonance has its minimum far from the true Te, and is not smooth in it.
-    """
-    if wave_travel_time_s >= 5 * segments * step_s * (1 - 1e-9):
-        return step_s
-    interval = 1.0 / sample_rate_hz
-    for k in range(max(1, round(interval / step_s)), 65):
-        if wave_travel_time_s >= 5 * segments * (interval / k) * (1 - 1e-9):
-            return interval / k
-    return interval / 64
+def finest_segments(wave_travel_time_s: float, step_s: float, most: int = 10,
+                    least: int = 6) -> int:
+    """The segments for a column: as many (up to ``most``) as hold 5 steps each, and at
+    least ``least`` (sub-stepped then, :func:`substeps`): with fewer, a short penstock's
+    ladder is too coarse (Te 0.1 s at a 5 ms step in 3 segments: the misfit of a sweep
+    through the 1/(4 Te) resonance has its minimum far from the true Te, and is not smooth
+    in it)."""
+    return int(np.clip(wave_travel_time_s / (5 * step_s), least, most))

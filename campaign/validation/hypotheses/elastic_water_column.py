@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-from ...model.extensions.elastic_water_column import (
-    ElasticWaterColumn,
-    column_step_s,
-    finest_segments,
-)
-from .base import Hypothesis, Parameter, with_extension, with_values
+from ...model.extensions.elastic_water_column import ElasticWaterColumn, finest_segments
+from .base import Hypothesis, Parameter, with_extension
 
 
 def _start(plan):
@@ -15,13 +11,9 @@ def _start(plan):
 
 
 def apply(plan, v):
-    """The column of travel time ``te`` in ``plan``, on a step fine enough for its segments
-    (a short penstock's: :func:`column_step_s`)."""
+    """The column of travel time ``te`` in ``plan``, in at least 6 segments (a short
+    penstock's sub-stepped: :func:`~campaign.model.extensions.elastic_water_column.substeps`)."""
     te = v["wave_travel_time_s"]
-    sim = plan.simulation
-    step = column_step_s(te, sim.step_s, sim.sample_rate_hz)
-    if step < sim.step_s:
-        plan = with_values(plan, "simulation", step_s=step)
     segments = finest_segments(te, plan.simulation.step_s)
     return with_extension(plan, "elastic_water_column",
                           ElasticWaterColumn(wave_travel_time_s=float(te), segments=segments))
