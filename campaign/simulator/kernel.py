@@ -161,6 +161,8 @@ def source() -> str:
             for i in reversed(at["conduit"]):
                 out.append(f"{indent}if {_fn(i, 'active')}(ep{i}):")
                 out.append(f"{indent}    conduit = {i}")
+                if "sub_stepped" in REGISTRY[i].functions:  # decided once, before the loop
+                    out.append(f"{indent}    sub_stepped = {_fn(i, 'sub_stepped')}(ep{i})")
         elif point == "conduit_output":
             word = "if"
             for i in at["conduit"]:
@@ -170,9 +172,16 @@ def source() -> str:
             out.append(f"{indent}else:" if at["conduit"] else f"{indent}if True:")
         elif point == "conduit_advance":
             for i in at["conduit"]:
+                call = f"(ep{i}, es{i}, dt, h_in, qg_eff)"
                 out.append(f"{indent}elif conduit == {i}:")
-                out.append(f"{indent}    {_state(i, 'q_in')}"
-                           f"{_fn(i, 'advance')}(ep{i}, es{i}, dt, h_in, qg_eff)")
+                if "sub_stepped" in REGISTRY[i].functions:
+                    out.append(f"{indent}    if sub_stepped:")
+                    out.append(f"{indent}        {_state(i, 'q_in')}"
+                               f"{_fn(i, 'advance_sub_steps')}{call}")
+                    out.append(f"{indent}    else:")
+                    out.append(f"{indent}        {_state(i, 'q_in')}{_fn(i, 'advance')}{call}")
+                else:
+                    out.append(f"{indent}    {_state(i, 'q_in')}{_fn(i, 'advance')}{call}")
         elif point == "head_advance":
             for i in at["head"]:
                 out.extend(_guard(i, indent, f"{_state(i)}"

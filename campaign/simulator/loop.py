@@ -83,6 +83,7 @@ def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, inf
 #@slices
     # the conduit that replaces the rigid column, if any
     conduit = -1
+    sub_stepped = False  # and whether it advances in sub-steps of its own
 #@conduit_choice
 
     # ---- states, from the steady state

@@ -122,8 +122,10 @@ def test_a_sub_stepped_column_is_the_column_at_the_finer_step():
         return tuple(v)
 
     s0 = np.array([0.8] * n + [1.0, 0.99, 0.98, 0.97])
+    assert elastic_water_column.sub_stepped(q(dt / 2, 2))
+    assert not elastic_water_column.sub_stepped(q(dt, 1))
     once = s0.copy()
-    elastic_water_column.advance(q(dt / 2, 2), once, dt, 1.01, 0.8)
+    elastic_water_column.advance_sub_steps(q(dt / 2, 2), once, dt, 1.01, 0.8)
     twice = s0.copy()
     for _ in range(2):
         elastic_water_column.advance(q(dt / 2, 1), twice, dt / 2, 1.01, 0.8)

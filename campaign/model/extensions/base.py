@@ -167,7 +167,11 @@ class Extension:
         need = {"conduit": {"active", "output", "advance"}, "head": {"step", "advance"}}.get(
             self.point, {"step"})
         given = set(self.functions)
-        if not need <= given or given - need - {"active"}:
+        # a conduit may advance in sub-steps of its own: sub_stepped(q), decided before the
+        # loop, says when the kernel calls advance_sub_steps instead of advance
+        optional = {"active"} | ({"sub_stepped", "advance_sub_steps"}
+                                 if self.point == "conduit" else set())
+        if not need <= given or given - need - optional:
             raise ValueError(f"extension {self.key}: functions {sorted(self.functions)} at "
                              f"point {self.point}; expected {sorted(need)}")
 

@@ -107,39 +107,56 @@ def output(q, s, qg):
 
 
 @compiled
-def advance(q, s, dt, h_in, qg):
-    """One step of the segments' flows ``s[:n]`` and heads ``s[n:]`` (in ``SUB`` sub-steps);
-    the inlet flow after it."""
+def _pass(q, s, dt, h_in, qg):
+    """One (sub-)step ``dt`` of the column: segment i's flow from the heads at its ends
+    (before the step), then the head between segments i - 1 and i from their new flows, in
+    one pass that reads and writes each value once; the turbine node last."""
     n = int(q[NSEG])
-    dt_l = q[DT_L]  # dt / L_SEG, dt a sub-step
+    dt_l = q[DT_L]  # dt / L_SEG
     dt_c = q[DT_C]  # dt / C_SEG
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
-    dt = q[DT_SUB]
+    h_up = h_in  # the head upstream of segment i, before the step
+    q_up = 0.0  # the new flow of segment i - 1
+    for i in range(n):
+        h_down = s[n + i]
+        q_i = s[i]
+        # the first segment's inertia holds the rigid intake's
+        q_i += (q[DT_L_FIRST] if i == 0 else dt_l) * (h_up - h_down - phi_seg * q_i * abs(q_i))
+        s[i] = q_i
+        if i > 0:
+            h_up += dt_c * (q_up - q_i)
+            s[n + i - 1] = h_up
+        h_up = h_down
+        q_up = q_i
+    # turbine node, half a segment's storage, linearly implicit
+    last = h_up
+    hl = last if last > 1e-9 else 1e-9
+    sq = np.sqrt(hl)
+    fh = (q_up - qg * sq) / (0.5 * c_seg)
+    dfh = -qg / (2.0 * sq * 0.5 * c_seg)
+    s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+
+
+@compiled
+def advance(q, s, dt, h_in, qg):
+    """One step of the segments' flows ``s[:n]`` and heads ``s[n:]``; the inlet flow after it
+    (a step fine enough for the segments: :func:`sub_stepped`)."""
+    _pass(q, s, dt, h_in, qg)
+    return s[0]
+
+
+@compiled
+def sub_stepped(q):
+    """Whether the column needs sub-steps (the kernel then calls :func:`advance_sub_steps`)."""
+    return q[SUB] > 1.0
+
+
+@compiled
+def advance_sub_steps(q, s, dt, h_in, qg):
+    """:func:`advance` in ``SUB`` sub-steps of ``DT_SUB``."""
     for _ in range(int(q[SUB])):
-        # one pass: segment i's flow from the heads at its ends (before the step), then the
-        # head between segments i - 1 and i from their new flows; each value is read and
-        # written once
-        h_up = h_in  # the head upstream of segment i, before the step
-        q_up = 0.0  # the new flow of segment i - 1
-        for i in range(n):
-            h_down = s[n + i]
-            q_i = s[i]
-            # the first segment's inertia holds the rigid intake's
-            q_i += (q[DT_L_FIRST] if i == 0 else dt_l) * (h_up - h_down - phi_seg * q_i * abs(q_i))
-            s[i] = q_i
-            if i > 0:
-                h_up += dt_c * (q_up - q_i)
-                s[n + i - 1] = h_up
-            h_up = h_down
-            q_up = q_i
-        # turbine node, half a segment's storage, linearly implicit
-        last = h_up
-        hl = last if last > 1e-9 else 1e-9
-        sq = np.sqrt(hl)
-        fh = (q_up - qg * sq) / (0.5 * c_seg)
-        dfh = -qg / (2.0 * sq * 0.5 * c_seg)
-        s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+        _pass(q, s, q[DT_SUB], h_in, qg)
     return s[0]
 
 
@@ -166,7 +183,8 @@ EXTENSION = Extension(
            "DT_L_FIRST", "SEG_SUBSTEPS", "DT_SEG_SUBSTEP"),
     pack=pack,
     point="conduit",
-    functions={"active": active, "output": output, "advance": advance},
+    functions={"active": active, "output": output, "advance": advance,
+               "sub_stepped": sub_stepped, "advance_sub_steps": advance_sub_steps},
     initial_state=initial_state,
     neutral=None,
     on=ElasticWaterColumn(wave_travel_time_s=0.5, segments=10),
