@@ -30,6 +30,7 @@ ON, NSEG, L_SEG, C_SEG, PHI_SEG, DT_L, DT_C, L_FIRST, DT_L_FIRST, SUB, DT_SUB = 
 SUBSTEP_SEGMENT = 5
 """Sub-steps a segment's travel time holds at least (the explicit step's margin)."""
 MOST_SUBSTEPS = 100
+"""Sub-steps a plan's column may need at most (:func:`check`)."""
 
 
 class ElasticWaterColumn(Section):
@@ -205,4 +206,4 @@ def finest_segments(wave_travel_time_s: float, step_s: float, most: int = 10,
     ladder is too coarse (Te 0.1 s at a 5 ms step in 3 segments: the misfit of a sweep
     through the 1/(4 Te) resonance has its minimum far from the true Te, and is not smooth
     in it)."""
-    return int(np.clip(wave_travel_time_s / (5 * step_s), least, most))
+    return int(np.clip(wave_travel_time_s / (SUBSTEP_SEGMENT * step_s), least, most))
