@@ -101,7 +101,7 @@ def ideal_turbine_tf(water_starting_time_s):
 # ---------------------------------------------------------------- characteristics
 
 
-@compiled
+@compiled(inline=True)
 def ppoly_eval(breaks, coefs, x):
     """Evaluate a piecewise cubic (scipy ``PPoly`` layout) at a scalar, extrapolating the ends.
 

@@ -9,7 +9,9 @@ The loop's source is :data:`campaign.simulator.loop.TEMPLATE` with, at each name
 (:data:`campaign.model.extensions.POINTS`), the calls of the registry's extensions that act
 there. The generated module is written once into the cache folder (named by a hash of every
 source it compiles, so that a changed extension compiles anew) and imported from there, and
-numba caches its machine code beside it; :func:`source` gives it.
+numba caches its machine code beside it; :func:`source` gives it, and the compiled module is
+that source with the calls of the functions marked ``inline`` written out
+(:func:`campaign.simulator.inline.inline_calls`).
 
 Parameters come packed in one float array: the baseline model's slots (:data:`BASE_SLOTS`,
 indexed by :class:`P`) and then each extension's slots in the registry's order
@@ -31,6 +33,7 @@ from pathlib import Path
 from ..model.extensions import REGISTRY
 from ..model.extensions.base import POINTS
 from ..signals import NAMES
+from .inline import inline_calls
 from .loop import TEMPLATE
 
 MIN_GATE_FLOW_PU = 1e-3
@@ -251,8 +254,8 @@ def _register():
 
     for fn in MARKED:
         if not getattr(fn, "_campaign_registered", False):
-            # (inline="always", numba's own inlining, made the loop a third slower; for the
-            # elastic column's advance alone, which the compiler calls, it changed nothing)
+            # (numba's own inlining, inline="always", made the loop a third slower; the
+            # functions marked inline are written into the loop's source instead)
             register_jitable(fn)
             fn._campaign_registered = True
 
@@ -263,7 +266,7 @@ def _load():
     import campaign.model.turbine  # noqa: F401
 
     _register()
-    text = source()
+    text = inline_calls(source())
     name = f"campaign_loop_{_sources_hash(text)}"
     if name in sys.modules:
         return sys.modules[name]

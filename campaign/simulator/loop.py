@@ -154,7 +154,8 @@ def run_kernel(p, states, bands, curves, dpar, samples, n_steps, n_sub, out, inf
                 factor = head
                 if head_exp != 1.0:
                     factor = head_power_factor(head, head_exp)
-                pm = francis_power_pu(factor, ppoly_eval(pq_breaks, pq_coefs, q_t), omega_t, ab22)
+                rated = ppoly_eval(pq_breaks, pq_coefs, q_t)  # P_Q(q), Equation 9
+                pm = francis_power_pu(factor, rated, omega_t, ab22)
 
         # PSS and exciter (closed loop)
         dv = 0.0

@@ -69,7 +69,8 @@ def test_tailwater_rise_lowers_the_head_and_lags_the_flow():
 
 
 def _two_pass_advance(q, s, dt, h_in, qg):
-    """The elastic column's step as two passes (every flow, then every head): the reference."""
+    """The elastic column's step written plainly (every flow, then every head, dividing by
+    the inertias and storages): the reference."""
     s = np.array(s)
     n = int(q[NSEG])
     for i in range(n):
@@ -85,7 +86,7 @@ def _two_pass_advance(q, s, dt, h_in, qg):
     return s
 
 
-def test_elastic_column_one_pass_is_the_two_pass_step_to_the_bit():
+def test_elastic_column_step_is_the_reference_two_pass_step_to_the_bit():
     # ..., dt / L, dt / C, the first segment's L (with a rigid intake's 0.1) and dt / it, one
     # sub-step of dt
     q = (1.0, 4.0, 0.3, 0.02, 0.001, 0.001 / 0.3, 0.001 / 0.02, 0.4, 0.001 / 0.4, 1.0, 0.001)

@@ -99,7 +99,7 @@ def active(q):
     return q[ON] > 0.0
 
 
-@compiled
+@compiled(inline=True)
 def output(q, s, qg):
     """Head and flow at the turbine: the last node's head through the gate."""
     n = int(q[NSEG])
@@ -107,39 +107,34 @@ def output(q, s, qg):
     return head, qg * np.sqrt(head if head > 0.0 else 0.0)
 
 
-@compiled
+@compiled(inline=True)
 def _pass(q, s, dt, h_in, qg):
-    """One (sub-)step ``dt`` of the column: segment i's flow from the heads at its ends
-    (before the step), then the head between segments i - 1 and i from their new flows, in
-    one pass that reads and writes each value once; the turbine node last."""
+    """One (sub-)step ``dt`` of the column: every segment's flow from the heads at its ends
+    (before the step), then every head between two segments from their new flows; the
+    turbine node last. Two plain loops, which the compiler unrolls and vectorises."""
     n = int(q[NSEG])
     dt_l = q[DT_L]  # dt / L_SEG
     dt_c = q[DT_C]  # dt / C_SEG
     c_seg = q[C_SEG]
     phi_seg = q[PHI_SEG]
-    h_up = h_in  # the head upstream of segment i, before the step
-    q_up = 0.0  # the new flow of segment i - 1
-    for i in range(n):
-        h_down = s[n + i]
-        q_i = s[i]
-        # the first segment's inertia holds the rigid intake's
-        q_i += (q[DT_L_FIRST] if i == 0 else dt_l) * (h_up - h_down - phi_seg * q_i * abs(q_i))
-        s[i] = q_i
-        if i > 0:
-            h_up += dt_c * (q_up - q_i)
-            s[n + i - 1] = h_up
-        h_up = h_down
-        q_up = q_i
+    flows = s[:n]
+    heads = s[n:]
+    # the first segment's inertia holds the rigid intake's
+    flows[0] += q[DT_L_FIRST] * (h_in - heads[0] - phi_seg * flows[0] * abs(flows[0]))
+    for i in range(1, n):
+        flows[i] += dt_l * (heads[i - 1] - heads[i] - phi_seg * flows[i] * abs(flows[i]))
+    for i in range(n - 1):
+        heads[i] += dt_c * (flows[i] - flows[i + 1])
     # turbine node, half a segment's storage, linearly implicit
-    last = h_up
+    last = heads[n - 1]
     hl = last if last > 1e-9 else 1e-9
     sq = np.sqrt(hl)
-    fh = (q_up - qg * sq) / (0.5 * c_seg)
+    fh = (flows[n - 1] - qg * sq) / (0.5 * c_seg)
     dfh = -qg / (2.0 * sq * 0.5 * c_seg)
-    s[2 * n - 1] = hl + dt * fh / (1.0 - dt * dfh)
+    heads[n - 1] = hl + dt * fh / (1.0 - dt * dfh)
 
 
-@compiled
+@compiled(inline=True)
 def advance(q, s, dt, h_in, qg):
     """One step of the segments' flows ``s[:n]`` and heads ``s[n:]``; the inlet flow after it
     (a step fine enough for the segments: :func:`sub_stepped`)."""
