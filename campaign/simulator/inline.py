@@ -53,7 +53,7 @@ def _definition(function: Callable) -> ast.FunctionDef:
         body = body[1:]  # the docstring
     returns = [n for n in ast.walk(ast.Module(body=body, type_ignores=[]))
                if isinstance(n, ast.Return)]
-    if returns and (returns != [body[-1]] if body else True):
+    if any(r is not body[-1] for r in returns):
         raise InlineError(f"{name}: a return before the last statement cannot be inlined")
     for n in ast.walk(ast.Module(body=body, type_ignores=[])):
         if isinstance(n, ast.Global | ast.Nonlocal | ast.FunctionDef | ast.Lambda | ast.Yield):
