@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from .params import PlantParams
+from .recorder import Recorder, acquire, coloured, drift
 from .unit import simulate
 
 PRE_S = 2.5
@@ -124,11 +125,14 @@ def drive_of(p: PlantParams, disturbance: dict):
 
 
 def record_test(p: PlantParams, plan: dict, test: dict, seed: int, sample_rate_hz=None,
-                quiet: bool = False):
+                quiet: bool = False, recorder: Recorder | None = None):
     """Simulate and record one test: (time [s], {channel: values}, {channel: unit}, t_dist).
 
     ``quiet``: no noise, offsets or quantisation (the plant's own signals, for development).
+    ``recorder``: the recorder's conventions (:mod:`tests.plant.recorder`; the bench's first
+    recorder if absent).
     """
+    recorder = recorder or Recorder()
     rec = test["recording"]
     fs = float(sample_rate_hz or plan.get("simulation", {}).get("sample_rate_hz", 100.0))
     start = float(test.get("start_s", 10.0))
@@ -153,15 +157,36 @@ def record_test(p: PlantParams, plan: dict, test: dict, seed: int, sample_rate_h
                    power_mw=float(op["power_mw"]), gross_head_m=op.get("gross_head_m"),
                    feedback=test.get("feedback") or plan.get("governor", {}).get("feedback"),
                    pss=bool(test.get("pss", False)), sample_rate_hz=fs,
-                   pelec_noise_mw=pelec_noise)
-    s = dict(run.signals)
-    s["head"] = s["head_m"]
+                   pelec_noise_mw=pelec_noise, fine=recorder.fine)
+    raw = dict(run.signals)
+    raw["head"] = raw["head_m"]
+    per_sample = max(1, round(1.0 / (fs * p.dt_s))) if recorder.fine else 1
+    s = acquire(raw, per_sample, p.dt_s, recorder)
+    s["head_m"] = s["head"]  # the recorded head, through its channel's conventions
+    bench_pel = raw["TU_pelec"][::per_sample]  # what the bench itself reads (no recorder)
     offsets = {k: on * v * width[k] * rng.uniform(0.5, 1.5) * rng.choice([-1.0, 1.0])
                for k, v in _OFFSET_FRAC.items()}
     # what the bench computes from its measured TU_pelec
     m = s["TU_pelec"].size
-    pel_bench = s["TU_pelec"] + pelec_noise[:m] + offsets["TU_pelec"]
-    pel_meas = pel_bench + recorder_noise[:m]
+    # the recorder's further conventions, from a stream of their own (the default recorder
+    # draws nothing from it): a coloured share of each channel's noise, a drift of its zero
+    extra = np.random.default_rng([seed, 2])
+    share = recorder.coloured_share if recorder.noise_colour_s > 0 else 0.0
+    white = math.sqrt(1.0 - share)
+
+    def colour(signal: str, size: int) -> np.ndarray:
+        """The coloured share of a channel's noise, and its drift [range's unit]."""
+        out = np.zeros(size)
+        if on and share > 0 and signal in _NOISE_FRAC:
+            out += (math.sqrt(share) * _NOISE_FRAC[signal] * width[signal]
+                    * coloured(extra, size, recorder.noise_colour_s * fs))
+        if on and recorder.drift_frac.get(signal):
+            out += drift(size, recorder.drift_frac[signal] * width[signal])
+        return out
+
+    pel_bench = bench_pel + pelec_noise[:m] + offsets["TU_pelec"]
+    pel_meas = (s["TU_pelec"] + pelec_noise[:m] + offsets["TU_pelec"]
+                + white * recorder_noise[:m] + colour("TU_pelec", m))
     if mode == "island":
         s["Sim_pmec"] = s["Sim_pmec"] + offsets["TU_pelec"]  # its noise is already in
         s["Sim_pelec"] = s["Sim_pelec"] + offsets["TU_pelec"]
@@ -178,17 +203,18 @@ def record_test(p: PlantParams, plan: dict, test: dict, seed: int, sample_rate_h
         y = _to_unit(p, signal, unit, s)
         key = signal if signal in ranges else None
         if signal in _NOISE_FRAC and signal != "TU_pelec":
-            y = y + rng.normal(0.0, on * _NOISE_FRAC[signal] * width[signal], y.size) * _unit_scale(
-                p, signal, unit)
+            y = y + (white * rng.normal(0.0, on * _NOISE_FRAC[signal] * width[signal], y.size)
+                     + colour(signal, y.size)) * _unit_scale(p, signal, unit)
         if signal in offsets and signal != "TU_pelec":
             y = y + offsets[signal] * _unit_scale(p, signal, unit)
         if key is not None and not quiet:
-            lsb = width[key] / 2 ** _BITS.get(key, 16) * _unit_scale(p, signal, unit)
+            bits = recorder.bits.get(key, _BITS.get(key, 16))
+            lsb = width[key] / 2 ** bits * _unit_scale(p, signal, unit)
             y = np.round(y / lsb) * lsb
         scale, off = float(ch.get("scale", 1.0)), float(ch.get("offset", 0.0))
         channels[ch["name"]] = (y - off) / scale
         units[ch["name"]] = unit
-    return run.time_s, channels, units, pre
+    return np.arange(m) / fs, channels, units, pre
 
 
 def _unit_scale(p: PlantParams, signal: str, unit: str) -> float:
@@ -253,12 +279,13 @@ def write_comtrade(path: Path, time_s, channels: dict, units: dict, trigger_s: f
 
 
 def write_test_recording(p: PlantParams, plan: dict, test: dict, plan_dir, seed: int,
-                         quiet: bool = False) -> list:
+                         quiet: bool = False, recorder: Recorder | None = None) -> list:
     """Write one test's recording where its ``recording.file`` says (CSV or COMTRADE)."""
     rec = test["recording"]
     path = Path(plan_dir) / rec["file"]
     path.parent.mkdir(parents=True, exist_ok=True)
-    time_s, channels, units, t_dist = record_test(p, plan, test, seed, quiet=quiet)
+    time_s, channels, units, t_dist = record_test(p, plan, test, seed, quiet=quiet,
+                                                  recorder=recorder)
     if path.suffix.lower() in (".cfg", ".dat"):
         return write_comtrade(path, time_s, channels, units, t_dist,
                               station=plan.get("campaign", {}).get("plant", "Plant"),

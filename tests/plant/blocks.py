@@ -88,11 +88,13 @@ class Electric:
             return math.atan(px)
         return math.asin(min(0.99, px / self.E))
 
-    def powers(self, delta: float, pm_mw: float) -> tuple[float, float]:
-        """(terminal power, bench's raw measured power incl. its loss estimate) [MW]."""
+    def powers(self, delta: float, pm_mw: float, e_pu: float | None = None
+               ) -> tuple[float, float]:
+        """(terminal power, bench's raw measured power incl. its loss estimate) [MW]; ``e_pu``
+        the voltage behind Xq where it varies (the flux-decay model), else the one held."""
         if self.no_swing:
             return pm_mw, pm_mw
-        E, X, S = self.E, self.X, self.S
+        E, X, S = (self.E if e_pu is None else e_pu), self.X, self.S
         pag = E * math.sin(delta) / X * S
         i2 = (E * E + 1.0 - 2.0 * E * math.cos(delta)) / (X * X)
         pt = pag - self.ra * i2 * S

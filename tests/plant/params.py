@@ -139,6 +139,25 @@ class PlantParams:
     # outside the project's library
     stiction_mm: float = 0.0  # the gate breaks away at this position error, stops at 1/10
     output_filter_s: float = 0.0  # a first-order filter on the governor's output
+    # --- conventions: how this unit, its governor and the bench really are, where the
+    # nameplate and the panel say nothing (tests.plant.conventions draws them; the defaults
+    # are the plant's first choices)
+    frequency_transducer_order: int = 1  # 1, or 2: two lags of half the time constant each
+    stroke_transducer_s: float = 0.0  # lag of the stroke the droop feeds back
+    pid_cycle_s: float = 0.0  # 0: a continuous PID; else a digital one, its output held
+    derivative_input: str = "filtered"  # the derivative's frequency: 'filtered' or 'raw'
+    anti_windup: str = "conditional"  # 'conditional', 'clamp' or 'back_calculation'
+    valve_law: str = "hard"  # the valve's speed saturation: 'hard', 'smooth' or 'knee'
+    valve_order: int = 1  # 1: a first-order valve; 2: second order of damping valve_damping
+    valve_damping: float = 0.8
+    eta_k: float = ETA_K  # the efficiency hill's curvature in the unit discharge
+    eta_xo: float = ETA_XO  # its best unit discharge
+    eta_kn: float = ETA_KN  # its curvature in the unit speed (the speed dependence)
+    generator_model: str = "classical"  # 'classical' (E constant) or 'flux_decay'
+    flux_decay_s: float = 5.0  # T'd0 of the 'flux_decay' model
+    flux_decay_gain_pu: float = 1.0  # Xd - X'd of the 'flux_decay' model [pu on MVA]
+    integrator: str = "rk4"  # 'rk4', 'rk3' or 'rk2' (Heun), at the step dt_s
+    dt_s: float = 0.002
 
     # ------------------------------------------------------------------ derived
     @property
@@ -198,11 +217,13 @@ def discharge(p: PlantParams, g: float) -> float:
     return (QD_C * (1.0 - math.exp(-(g - QD_G0) / QD_W)) + LEAK) * p.flow_gain
 
 
-def efficiency(x: float, y: float) -> float:
-    """eta(x, y): x the unit discharge, y the unit speed, per unit of their rated values."""
+def efficiency(x: float, y: float, k: float = ETA_K, xo: float = ETA_XO,
+               kn: float = ETA_KN) -> float:
+    """eta(x, y): x the unit discharge, y the unit speed, per unit of their rated values;
+    ``k``, ``xo`` and ``kn`` the hill's shape (the plant's :attr:`PlantParams.eta_k`...)."""
     x = max(x, 1e-3)
-    return ETA_E * (1.0 - ETA_XN / x) * (1.0 - ETA_K * (x - ETA_XO) ** 2) * (
-        1.0 - ETA_KN * (y - 1.0) ** 2)
+    return ETA_E * (1.0 - ETA_XN / x) * (1.0 - k * (x - xo) ** 2) * (
+        1.0 - kn * (y - 1.0) ** 2)
 
 
 def turbine_power_mw(p: PlantParams, q: float, h: float, dw: float = 0.0) -> float:
@@ -214,7 +235,8 @@ def turbine_power_mw(p: PlantParams, q: float, h: float, dw: float = 0.0) -> flo
         x, y = q / sh, (1.0 + dw) / sh
     else:
         x, y = q, 1.0 + dw
-    power = RHO * G * q * p.rated_flow_m3s * h * p.rated_head_m * efficiency(x, y) / 1e6
+    power = (RHO * G * q * p.rated_flow_m3s * h * p.rated_head_m
+             * efficiency(x, y, p.eta_k, p.eta_xo, p.eta_kn) / 1e6)
     if p.head_power_exponent:
         power *= h ** p.head_power_exponent
     return power * p.power_gain

@@ -106,8 +106,14 @@ def model_test_table(p: PlantParams) -> dict:
     return {"stroke_pct": list(TABLE_STROKES_PCT), "flow_m3s": flows, "power_mw": powers}
 
 
-def nameplate_plan(p: PlantParams, step_s: float = STEP_S) -> dict:
-    """The plan's sections from the plant's nameplate and panel (no test yet)."""
+def nameplate_plan(p: PlantParams, step_s: float = STEP_S,
+                   table_from: PlantParams | None = None) -> dict:
+    """The plan's sections from the plant's nameplate and panel (no test yet).
+
+    ``table_from``: the unit whose curves the manufacturer's model test measured (the
+    nameplate's if absent): a unit whose efficiency hill is not the nameplate plant's has its
+    own Table 1.
+    """
     pb = p.rated_turbine_mw
     plan = {
         "campaign": {"title": "Speed governor tests on the independent plant",
@@ -125,7 +131,7 @@ def nameplate_plan(p: PlantParams, step_s: float = STEP_S) -> dict:
             "inertia_constant_s": p.inertia_s, "xq_pu": p.xq_pu, "ra_pu": p.ra_pu,
             "a12": 0.0, "ab22": 0.0,
             "stroke_closed_mm": p.stroke_closed_mm, "stroke_open_mm": p.stroke_open_mm,
-            "characteristics": {"table": model_test_table(p)},
+            "characteristics": {"table": model_test_table(table_from or p)},
         },
         "governor": {
             "kp": p.kp, "ki_per_s": p.ki_per_s, "kd_s": p.kd_s,
@@ -190,11 +196,13 @@ def campaign_tests() -> list[dict]:
     return tests
 
 
-def write_plan(folder, p: PlantParams, tests=None, step_s: float = STEP_S) -> Path:
-    """Write ``folder/plan.yaml`` from the nameplate, with the chosen tests (all if None)."""
+def write_plan(folder, p: PlantParams, tests=None, step_s: float = STEP_S,
+               table_from: PlantParams | None = None) -> Path:
+    """Write ``folder/plan.yaml`` from the nameplate, with the chosen tests (all if None);
+    ``table_from`` see :func:`nameplate_plan`."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    plan = nameplate_plan(p, step_s)
+    plan = nameplate_plan(p, step_s, table_from)
     every = campaign_tests()
     plan["tests"] = [t for t in every if tests is None or t["number"] in set(tests)]
     path = folder / "plan.yaml"

@@ -84,8 +84,14 @@ from .params import PlantParams, Steady, backlash_offset, discharge, steady_stat
 
 DT = 0.002
 
-(F_T, XD, INT, PFB, VALVE, GATE, OMEGA, DELTA, PEL, WF, FISL, TAIL, PTX, OUTF) = range(14)
-N_BASE = 14
+(F_T, XD, INT, PFB, VALVE, GATE, OMEGA, DELTA, PEL, WF, FISL, TAIL, PTX, OUTF, F_T2, GFB,
+ VALVE2, EMF) = range(18)
+N_BASE = 18
+BACK_CALCULATION_S = 1.0
+"""Tracking time constant of the ``back_calculation`` anti-windup [s]."""
+INTEGRATORS = ("rk4", "rk3", "rk2")
+"""The plant's explicit Runge-Kutta methods: classical fourth order, Kutta's third order,
+Heun's second order."""
 SIGNALS = ("freq_dev", "pid_out", "gate", "gate_water", "TU_pelec", "TU_pmec", "Sim_pmec",
            "Sim_pelec", "pss_dv", "head_m", "flow_m3s", "pm_mw")
 
@@ -100,8 +106,8 @@ class Run:
 
 def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: float,
              power_mw: float, gross_head_m: float | None = None, feedback: str | None = None,
-             pss: bool = False, sample_rate_hz: float = 100.0, dt: float = DT,
-             pelec_noise_mw=None) -> Run:
+             pss: bool = False, sample_rate_hz: float = 100.0, dt: float | None = None,
+             pelec_noise_mw=None, fine: bool = False) -> Run:
     """Simulate a bench test from the steady state at ``power_mw``.
 
     Parameters
@@ -115,7 +121,13 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
     pelec_noise_mw : array, optional
         Noise of the measured TU_pelec at the sample rate: in the island it enters
         Sim_pmec and Sim_pelec as the bench computes them from the measurement.
+    dt : float, optional
+        The integration step [s] (the plant's ``dt_s`` if absent).
+    fine : bool
+        Return the signals at every integration step instead of at the sample rate (for a
+        recorder that filters or averages before it samples).
     """
+    dt = p.dt_s if dt is None else dt
     if mode not in ("frequency", "gate", "island"):
         raise ValueError(f"mode {mode!r}")
     fb = feedback or p.feedback
@@ -149,6 +161,8 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
     x0[PEL] = raw0
     x0[PTX] = raw0
     x0[OUTF] = g0
+    x0[GFB] = g0
+    x0[EMF] = E if E is not None else 0.0
     x0 += [0.0] * (HY - N_BASE) + wl.x0
     x = x0
 
@@ -158,6 +172,33 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
     d_on_err = p.derivative_on == "error"
     if p.derivative_on not in ("error", "frequency"):
         raise ValueError(f"derivative_on {p.derivative_on!r}")
+    for name, value, allowed in (
+            ("derivative_input", p.derivative_input, ("filtered", "raw")),
+            ("anti_windup", p.anti_windup, ("conditional", "clamp", "back_calculation")),
+            ("valve_law", p.valve_law, ("hard", "smooth", "knee")),
+            ("valve_order", p.valve_order, (1, 2)),
+            ("frequency_transducer_order", p.frequency_transducer_order, (1, 2)),
+            ("generator_model", p.generator_model, ("classical", "flux_decay")),
+            ("integrator", p.integrator, INTEGRATORS)):
+        if value not in allowed:
+            raise ValueError(f"{name} {value!r}: expected one of {allowed}")
+    d_raw = p.derivative_input == "raw"
+    windup = p.anti_windup
+    ft2 = p.frequency_transducer_order == 2 and p.frequency_transducer_s > 0
+    t_str = p.stroke_transducer_s
+    valve_law = p.valve_law
+    valve2 = p.valve_order == 2 and p.valve_time_constant_s > 0
+    wn = 2.0 * p.valve_damping / p.valve_time_constant_s if valve2 else 0.0
+    zeta = p.valve_damping
+    flux = p.generator_model == "flux_decay" and not no_swing
+    t_flux, k_flux = p.flux_decay_s, p.flux_decay_gain_pu
+    cycle = p.pid_cycle_s
+    n_cycle = int(round(cycle / dt)) if cycle > 0 else 0
+    if n_cycle and abs(n_cycle * dt - cycle) > 1e-9:
+        raise ValueError(f"pid_cycle_s {cycle:g}: not a whole number of steps of {dt:g} s")
+    if n_cycle and fb == "power" and p.power_transducer_s <= 0:
+        raise ValueError("a digital PID with power feedback reads it through its transducer "
+                         "(power_transducer_s > 0)")
     db = p.dead_band_pu + p.frequency_dead_band_pu
     umin, umax = p.output_min, p.output_max
     tft, tpt = p.frequency_transducer_s, p.power_transducer_s
@@ -197,10 +238,32 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
     load0 = raw0 + (float(noise[min(i0, nn - 1)]) if island else 0.0)
     if island and pelec_noise_mw is not None:
         x[PEL] = raw0  # the filter's state is noise-free; the noise is added to its output
+    e_field = (E + k_flux * (E - math.cos(delta0)) / X) if flux else 0.0
 
-    # discrete memories
-    mem = {"gw": g0 - backlash_offset(p), "stuck": stiction > 0.0, "stopped": False}
+    # discrete memories (the digital PID's: its integral, filtered derivative, last input and
+    # held output)
+    mem = {"gw": g0 - backlash_offset(p), "stuck": stiction > 0.0, "stopped": False,
+           "i": g0, "d": 0.0, "din": 0.0, "u": g0}
     u_hist, f_hist = [g0], [0.0]
+
+    def governor_inputs(t, x, tau):
+        """(the measured frequency after its transducer and dead band, the raw one, the
+        droop's feedback) at ``t``, for the continuous and the digital PID alike."""
+        if island:
+            f = x[FISL]
+            f_src = f if tau_f <= 0 else interp_hist(f_hist, t - tau_f, dt)
+        else:
+            tq = tau - tau_f
+            f_src = drive(tq) if tq >= 0.0 else 0.0
+        if tft > 0:
+            fm = x[F_T2] if ft2 else x[F_T]
+        else:
+            fm = f_src
+        if db > 0.0:
+            fm = 0.0 if abs(fm) <= db else fm - math.copysign(db, fm)
+        g_fb = x[GFB] if t_str > 0 else x[GATE]
+        fbv = g_fb if fb == "gate" else (x[PFB] if tpt > 0 else None)
+        return fm, f_src, fbv
 
     def deriv(t, x, out=None):
         tau = t - start_s
@@ -256,9 +319,15 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
         pm = turbine_power_mw(p, q_t, h, w)
         # ---- generator and the bench's measured power
         delta = x[DELTA]
-        pt, raw = electric(delta, pm)
+        if flux:
+            e_now = x[EMF]
+            pt, raw = electric(delta, pm, e_now)
+            dx[EMF] = (e_field - e_now - k_flux * (e_now - math.cos(delta)) / X) / t_flux
+        else:
+            e_now = E
+            pt, raw = electric(delta, pm)
         if not no_swing:
-            pe_pu = E * math.sin(delta) / X
+            pe_pu = e_now * math.sin(delta) / X
             dx[OMEGA] = (pm / S - pe_pu - D * w) / two_h
             dx[DELTA] = w0 * w
         if t_ptl > 0.0:
@@ -296,29 +365,39 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
         else:
             sim_pmec = pel
             sim_pelec = load0
+        if t_str > 0:
+            dx[GFB] = (g - x[GFB]) / t_str
         # ---- governor
         if gate_mode:
             u_sat = g0 + (drive(tau) if tau >= 0.0 else 0.0)
             u_servo = u_sat
         else:
-            if island:
-                f_src = f if tau_f <= 0 else interp_hist(f_hist, t - tau_f, dt)
+            fm, f_src, fbv = governor_inputs(t, x, tau)
+            if tft > 0:
+                if ft2:
+                    dx[F_T] = (f_src - x[F_T]) / (0.5 * tft)
+                    dx[F_T2] = (x[F_T] - x[F_T2]) / (0.5 * tft)
+                else:
+                    dx[F_T] = (f_src - x[F_T]) / tft
+            if n_cycle:  # the digital PID's output, held between its cycles
+                u_sat = mem["u"]
             else:
-                tq = tau - tau_f
-                f_src = drive(tq) if tq >= 0.0 else 0.0
-            dx[F_T] = (f_src - x[F_T]) / tft if tft > 0 else 0.0
-            fm = x[F_T] if tft > 0 else f_src
-            if db > 0.0:
-                fm = 0.0 if abs(fm) <= db else fm - math.copysign(db, fm)
-            fbv = g if fb == "gate" else pfb / Pb
-            e = -fm - R * (fbv - ref)
-            din = e if d_on_err else -fm
-            dd = kd / td * (din - x[XD])
-            dx[XD] = (din - x[XD]) / td
-            u = kp * e + x[INT] + dd
-            if not ((u >= umax and e > 0.0) or (u <= umin and e < 0.0)):
-                dx[INT] = ki * e
-            u_sat = umax if u > umax else (umin if u < umin else u)
+                fbv = fbv if fb == "gate" else pfb / Pb
+                e = -fm - R * (fbv - ref)
+                f_d = -f_src if d_raw else -fm
+                din = (f_d - R * (fbv - ref)) if d_on_err else f_d
+                dd = kd / td * (din - x[XD])
+                dx[XD] = (din - x[XD]) / td
+                u = kp * e + x[INT] + dd
+                u_sat = umax if u > umax else (umin if u < umin else u)
+                if windup == "conditional":
+                    if not ((u >= umax and e > 0.0) or (u <= umin and e < 0.0)):
+                        dx[INT] = ki * e
+                elif windup == "clamp":
+                    if not ((x[INT] >= umax and e > 0.0) or (x[INT] <= umin and e < 0.0)):
+                        dx[INT] = ki * e
+                else:
+                    dx[INT] = ki * e + (u_sat - u) / BACK_CALCULATION_S
             if t_out > 0.0:
                 dx[OUTF] = (u_sat - x[OUTF]) / t_out
                 u_servo = x[OUTF]
@@ -327,12 +406,23 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
             if tau_s > 0.0:
                 u_servo = interp_hist(u_hist, t - tau_s, dt)
         # ---- servomotor
-        if tv > 0:
+        if valve2:
+            dx[VALVE] = x[VALVE2]
+            dx[VALVE2] = wn * wn * (kv * (u_servo - g) - x[VALVE]) - 2.0 * zeta * wn * x[VALVE2]
+            v = x[VALVE]
+        elif tv > 0:
             dx[VALVE] = (kv * (u_servo - g) - x[VALVE]) / tv
             v = x[VALVE]
         else:
             v = kv * (u_servo - g)
-        speed = r_open if v > r_open else (-r_close if v < -r_close else v)
+        if valve_law == "hard":
+            speed = r_open if v > r_open else (-r_close if v < -r_close else v)
+        else:
+            r = r_open if v > 0.0 else r_close
+            if valve_law == "smooth":
+                speed = r * math.tanh(v / r)
+            else:  # a knee: linear, then bending over to the rate within a few per cent
+                speed = v / (1.0 + (v / r) ** 4) ** 0.25
         if (g >= gmax and speed > 0.0) or (g <= gmin and speed < 0.0) or mem["stuck"]:
             speed = 0.0
         dx[GATE] = speed
@@ -342,31 +432,66 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
                       h * p.rated_head_m, q_t * p.rated_flow_m3s, pm, u_servo)
         return dx
 
+    def digital_pid(t, x):
+        """One cycle of the digital PID at ``t`` (backward Euler: the integral, the filtered
+        derivative's difference), its output held until the next."""
+        fm, f_src, fbv = governor_inputs(t, x, t - start_s)
+        fbv = fbv if fb == "gate" else x[PFB] / Pb
+        e = -fm - R * (fbv - ref)
+        f_d = -f_src if d_raw else -fm
+        din = (f_d - R * (fbv - ref)) if d_on_err else f_d
+        d = (td * mem["d"] + kd * (din - mem["din"])) / (td + cycle)
+        i_new = mem["i"] + ki * cycle * e
+        u = kp * e + i_new + d
+        u_sat = umax if u > umax else (umin if u < umin else u)
+        if windup == "conditional":
+            if (u >= umax and e > 0.0) or (u <= umin and e < 0.0):
+                i_new = mem["i"]
+        elif windup == "clamp":
+            i_new = min(max(i_new, umin), umax)
+        else:
+            i_new += cycle * (u_sat - u) / BACK_CALCULATION_S
+        mem.update(i=i_new, d=d, din=din, u=u_sat)
+
     n_steps = int(round(duration_s / dt))
-    n_samples = n_steps // nsub + 1
+    every = 1 if fine else nsub
+    n_samples = n_steps // every + 1
     rec = np.empty((n_samples, 13))
     out = [0.0] * 13
     stopped_at = None
-    h2, h6 = 0.5 * dt, dt / 6.0
     nx = len(x)
     rng = range(nx)
+    classic = p.integrator == "rk4"
+    h2, h6 = 0.5 * dt, dt / 6.0
     for k in range(n_steps + 1):
         t = k * dt
-        if k % nsub == 0:
+        if k % every == 0:
             k1 = deriv(t, x, out)
-            rec[k // nsub] = out
+            rec[k // every] = out
         else:
             k1 = deriv(t, x)
         if k == n_steps:
             break
-        x2 = [x[i] + h2 * k1[i] for i in rng]
-        k2_ = deriv(t + h2, x2)
-        x3 = [x[i] + h2 * k2_[i] for i in rng]
-        k3 = deriv(t + h2, x3)
-        x4 = [x[i] + dt * k3[i] for i in rng]
-        k4 = deriv(t + dt, x4)
-        x = [x[i] + h6 * (k1[i] + 2.0 * (k2_[i] + k3[i]) + k4[i]) for i in rng]
+        if classic:  # the plant's first integrator, written out
+            x2 = [x[i] + h2 * k1[i] for i in rng]
+            k2_ = deriv(t + h2, x2)
+            x3 = [x[i] + h2 * k2_[i] for i in rng]
+            k3 = deriv(t + h2, x3)
+            x4 = [x[i] + dt * k3[i] for i in rng]
+            k4 = deriv(t + dt, x4)
+            x = [x[i] + h6 * (k1[i] + 2.0 * (k2_[i] + k3[i]) + k4[i]) for i in rng]
+        elif p.integrator == "rk3":  # Kutta's third-order method
+            k2_ = deriv(t + h2, [x[i] + h2 * k1[i] for i in rng])
+            k3 = deriv(t + dt, [x[i] + dt * (2.0 * k2_[i] - k1[i]) for i in rng])
+            x = [x[i] + h6 * (k1[i] + 4.0 * k2_[i] + k3[i]) for i in rng]
+        else:  # Heun's second-order method
+            k2_ = deriv(t + dt, [x[i] + dt * k1[i] for i in rng])
+            x = [x[i] + h2 * (k1[i] + k2_[i]) for i in rng]
         # ---- discrete elements between steps
+        if windup == "clamp" and not n_cycle:
+            x[INT] = min(max(x[INT], umin), umax)
+        if n_cycle and (k + 1) % n_cycle == 0 and not gate_mode:
+            digital_pid(t + dt, x)
         g = min(max(x[GATE], gmin), gmax)
         x[GATE] = g
         if half_bl > 0.0:
@@ -391,4 +516,4 @@ def simulate(p: PlantParams, *, mode: str, drive, duration_s: float, start_s: fl
                 mem["stopped"] = True
                 stopped_at = t + dt
     signals = {name: rec[:, i].copy() for i, name in enumerate(SIGNALS)}
-    return Run(np.arange(n_samples) / fs, signals, ss, stopped_at)
+    return Run(np.arange(n_samples) * (dt if fine else 1.0 / fs), signals, ss, stopped_at)
