@@ -7,7 +7,7 @@ servomotor's 0 %/100 % calibration, speed on the rated speed.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator, PPoly
@@ -224,19 +224,35 @@ class Characteristics:
 
 
 def characteristics_from_plan(unit) -> Characteristics:
-    """Build the per-unit characteristics from a plan's ``unit`` section."""
+    """Build the per-unit characteristics from a plan's ``unit`` section.
+
+    The same rows give the same characteristics, built once (the diagnosis simulates
+    thousands of plans that differ elsewhere): the curves are never changed after they are
+    built.
+    """
     ch = unit.characteristics
     if ch.polynomial is not None:
         p = ch.polynomial
-        return Characteristics(
-            Curve.polynomial(p.flow_vs_stroke),
-            Curve.polynomial(p.power_vs_flow),
-            Curve.polynomial(p.power_vs_stroke) if p.power_vs_stroke is not None else None,
-        )
+        return _polynomial_characteristics(
+            tuple(p.flow_vs_stroke), tuple(p.power_vs_flow),
+            None if p.power_vs_stroke is None else tuple(p.power_vs_stroke))
     t = ch.table
     g = unit.stroke_pu(t.stroke_mm) if t.stroke_mm is not None else np.asarray(t.stroke_pct) / 100.0
     q = np.asarray(t.flow_m3s) / unit.rated_flow_m3s
     p = np.asarray(t.power_mw) / unit.rated_turbine_power_mw
+    return _table_characteristics(tuple(map(float, g)), tuple(map(float, q)),
+                                  tuple(map(float, p)))
+
+
+@lru_cache(maxsize=64)
+def _polynomial_characteristics(flow, power, power_of_stroke) -> Characteristics:
+    return Characteristics(Curve.polynomial(flow), Curve.polynomial(power),
+                           Curve.polynomial(power_of_stroke) if power_of_stroke is not None
+                           else None)
+
+
+@lru_cache(maxsize=64)
+def _table_characteristics(g, q, p) -> Characteristics:
     return Characteristics(
         Curve.monotone_table(g, q), Curve.monotone_table(q, p), Curve.monotone_table(g, p)
     )
