@@ -7,8 +7,9 @@ measured range, after the disturbance, decimated to 10 Hz, and weighted so that 
 test-signal pair counts the same; and, per test, the difference of the stroke levels before
 the disturbance (:data:`LEVEL`: the steady state is evidence too). The
 parameters are fitted within their physical bounds with ``scipy.optimize.least_squares``;
-their uncertainty comes from the Jacobian, the residual variance inflated by the residual's
-correlation length (neighbouring samples of a model error are not independent).
+their uncertainty comes from the Jacobian: the residual variance inflated by the residual's
+correlation length (neighbouring samples of a model error are not independent), or the
+sandwich estimate of the structured residual where that is larger (:func:`hac_covariance`).
 """
 
 from __future__ import annotations
@@ -56,6 +57,12 @@ class Dataset:
     index: dict = field(default_factory=dict)  # test -> sample indices compared
     level: dict = field(default_factory=dict)  # (test, signal) -> measured pre-disturbance level
     pre: dict = field(default_factory=dict)  # test -> the pre-disturbance window's samples
+    recorder_lag_s: dict = field(default_factory=dict)
+    """Signal -> time constant of a recorder's filter the model's signal goes through before
+    it is compared (a convention: :mod:`campaign.validation.conventions`) [s]."""
+    drift_pu: float = 0.0
+    """Compare each signal's changes with a linear drift of its zero removed, by up to this
+    much over the record after the disturbance [pu of the signal] (a convention)."""
 
     @classmethod
     def build(cls, plan: Plan, traces: dict, tests=None) -> Dataset:
@@ -144,9 +151,21 @@ def residuals(ds: Dataset, plan: Plan, tests=None, sims: dict | None = None) -> 
         idx, pre = ds.index[n], ds.pre[n]
         for sig in signals_of(test, tr):
             y = sim.signals[sig]
+            if ds.recorder_lag_s.get(sig):
+                from .conventions import recorder_lag
+
+                t = np.asarray(tr.time_s)
+                y = recorder_lag(np.asarray(y, dtype=float), ds.recorder_lag_s[sig],
+                                 float(t[1] - t[0]))
             y0 = float(np.mean(y[pre]))  # levels(...).initial, without its other figures
             m = np.asarray(tr.signals[sig])[idx] - ds.level[(n, sig)]
-            out[(n, sig)] = ((y[idx] - y0) - m) / ds.scale[(n, sig)]
+            e = ((y[idx] - y0) - m) / ds.scale[(n, sig)]
+            if ds.drift_pu > 0:  # the best drift through the disturbance, bounded
+                rel = np.asarray(tr.time_s)[idx] - test.start_s
+                bound = ds.drift_pu / ds.scale[(n, sig)] / max(float(rel[-1]), 1e-9)
+                slope = (e @ rel) / max(float(rel @ rel), 1e-300)
+                e = e - min(max(slope, -bound), bound) * rel
+            out[(n, sig)] = e
             if sig == "gate" and (n, LEVEL) in ds.scale:
                 out[(n, LEVEL)] = np.array([(y0 - ds.level[(n, sig)]) / ds.scale[(n, LEVEL)]])
     return out
@@ -191,6 +210,83 @@ class Fit:
     x: np.ndarray = None
     jacobian: np.ndarray = None
     residual: np.ndarray = None
+
+
+def block_sizes(ds: Dataset, tests=None) -> list[int]:
+    """The sizes of the stacked residual's blocks, one per (test, signal), in its order."""
+    return [ds.size(key) for key in ds.pairs(tests)]
+
+
+HAC_BANDWIDTH = 10.0
+"""The Bartlett window of :func:`hac_covariance` spans this many correlation lengths of a
+block's residual (at least the Newey-West rule's lags)."""
+
+
+def hac_covariance(jacobian: np.ndarray, residual: np.ndarray, blocks: list[int]) -> np.ndarray:
+    """The sandwich covariance of least-squares parameters whose residuals are correlated.
+
+    ``H^-1 S H^-1`` with ``H = J^T J`` and ``S`` the long-run covariance of the scores
+    ``g_t = J_t r_t``: within each block (a test's signal) their autocovariances weighted by a
+    Bartlett window of :data:`HAC_BANDWIDTH` correlation lengths of the block's residual (a
+    heteroscedasticity- and autocorrelation-consistent estimate, Newey and West 1987), the
+    blocks independent of each other. A model's error is structured, not white: neighbouring
+    samples of it carry no new information, and the window counts them as one.
+
+    Parameters
+    ----------
+    jacobian : (n, k) array
+        Derivative of the stacked residual with respect to the parameters.
+    residual : (n,) array
+        The stacked residual at the fit.
+    blocks : list of int
+        The sizes of the residual's blocks, in order (summing to ``n``).
+    """
+    k = jacobian.shape[1]
+    s = np.zeros((k, k))
+    i = 0
+    for size in blocks:
+        j_b, r_b = jacobian[i:i + size], residual[i:i + size]
+        i += size
+        g = j_b * r_b[:, None]
+        if size < 4:
+            s += g.T @ g
+            continue
+        nw = 4.0 * (size / 100.0) ** (2.0 / 9.0)
+        lags = int(min(size - 1, max(nw, HAC_BANDWIDTH * correlation_length(r_b))))
+        # the scores' cross-covariances at every lag, by FFT
+        n_fft = 1 << int(math.ceil(math.log2(2 * size)))
+        spectra = np.fft.rfft(g, n_fft, axis=0)
+        w = 1.0 - np.arange(lags + 1) / (lags + 1.0)
+        for a in range(k):
+            for b in range(a, k):
+                c = np.fft.irfft(np.conj(spectra[:, a]) * spectra[:, b], n_fft)
+                # c[l] = sum_t g_a[t] g_b[t + l]; c[-l] the other side
+                total = w[0] * c[0] + np.sum(w[1:] * (c[1:lags + 1] + c[n_fft - lags:][::-1]))
+                s[a, b] += total
+                if a != b:
+                    s[b, a] += total
+    h_inv = np.linalg.pinv(jacobian.T @ jacobian)
+    return h_inv @ s @ h_inv
+
+
+def effective_samples(res: dict) -> float:
+    """The independent samples of a stacked residual's cost (Satterthwaite's effective
+    degrees of freedom of a sum of correlated squares).
+
+    Each (test, signal) block of ``n`` samples with the cost ``c`` (its mean square) and the
+    correlation length ``l`` (:func:`correlation_length`) counts ``n / l`` samples, weighted by
+    its share of the cost: ``(sum c)^2 / sum(c^2 l / n)``. A structured misfit, whose
+    neighbouring samples repeat each other, counts as the few samples it is, however finely
+    it is sampled; blocks at the noise floor do not outweigh it.
+    """
+    total, spread = 0.0, 0.0
+    for e in res.values():
+        e = np.asarray(e, dtype=float)
+        c = float(e @ e) / max(e.size, 1)
+        length = correlation_length(e) if e.size >= 4 else 1.0
+        total += c
+        spread += c * c * length / max(e.size, 1)
+    return total * total / spread if spread > 0 else float(sum(np.size(e) for e in res.values()))
 
 
 def correlation_length(residual: np.ndarray) -> float:
@@ -252,6 +348,11 @@ def fit_parameters(
     col = np.sqrt(np.diag(jtj))
     try:
         cov = np.linalg.pinv(jtj) * s2
+        # the sandwich of the structured residual, where it is the larger (see hac_covariance)
+        hac = hac_covariance(jac, r, block_sizes(ds, tests))
+        scale = np.sqrt(np.maximum(np.diag(hac), 0.0) / np.maximum(np.diag(cov), 1e-300))
+        scale = np.maximum(scale, 1.0)
+        cov = cov * np.outer(scale, scale)
     except np.linalg.LinAlgError:
         cov = np.full((k, k), np.nan)
     for i, name in enumerate(names):
