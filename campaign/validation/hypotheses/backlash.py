@@ -15,7 +15,7 @@ def apply(plan, v):
 
 HYPOTHESIS = Hypothesis(
     "backlash",
-    (Parameter("backlash_pu", 0.0, 0.05, _start, "linkage backlash"),),
+    (Parameter("backlash_pu", 0.0, 0.05, _start, "linkage backlash", neutral=0.0),),
     apply,
     "the power does not follow small reversals of the stroke; flat spots at each reversal",
     "the sinus (Test #3) or small steps of both signs",

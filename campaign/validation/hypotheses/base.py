@@ -44,6 +44,17 @@ class Parameter:
     """Points of the global search's grid over the range, if not the default for the
     hypothesis' number of parameters (a resonance's parameter, whose misfit has a minimum at
     each mode of the plant, needs a finer grid)."""
+    neutral: Callable | float | None = None
+    """The value at which the hypothesis is absent (the plan unchanged): a number, or
+    ``neutral(plan)``; None for a parameter that only shapes the cause (a level's lag). A
+    cause is significant when one of its parameters is away from its neutral value by
+    several of its honest uncertainties."""
+
+    def neutral_value(self, plan) -> float | None:
+        """The neutral value for ``plan`` (None for a shape parameter)."""
+        if self.neutral is None:
+            return None
+        return float(self.neutral(plan) if callable(self.neutral) else self.neutral)
 
 
 @dataclass(frozen=True)
@@ -67,6 +78,9 @@ class Hypothesis:
     """``plausible(plan, traces, values, tests) -> str or None``: why fitted ``values`` are
     physically implausible given the recordings (a rate limit the recorded gate speed never
     reaches), or None; the diagnosis names no implausible cause."""
+    delays: tuple[str, ...] = ()
+    """The recorded signals the cause makes lag the model's (a transducer lag the power, a
+    dead time the stroke): the cause contradicts the data where the measured signal leads."""
     calibrates: str = ""
     """What of the base model it calibrates (``'the turbine's characteristic'``), when it is
     a correction of the plan's data rather than a structure the model lacks: the modelling

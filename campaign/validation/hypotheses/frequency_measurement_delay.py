@@ -33,9 +33,11 @@ def evidence(plan, traces, sims, values, tests):
 
 HYPOTHESIS = Hypothesis(
     "frequency_measurement_delay",
-    (Parameter("delay_s", 0.0, 0.5, _start, "dead time of the frequency measurement"),),
+    (Parameter("delay_s", 0.0, 0.5, _start, "dead time of the frequency measurement",
+               neutral=0.0),),
     apply,
     "the PID output starts later than the frequency step; gate and power lag with it",
     "any open-loop frequency step (PID output against the injected frequency)",
     evidence,
+    delays=("pid_out",),
 )

@@ -7,6 +7,8 @@ bounds.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from .base import Parameter
 
 
@@ -63,6 +65,10 @@ PLAN_PARAMETERS = {p.name: p for p in (
               "damping of the electromechanical mode [pu power / pu speed]", _RESONANCE,
               ("grid", "damping_pu")),
 )}
+# a plan value's hypothesis is absent at the plan's own value; the grid's damping only shapes
+# its resonance (the reactance places it)
+PLAN_PARAMETERS = {name: replace(p, neutral=None if name == "grid_damping_pu" else p.start)
+                   for name, p in PLAN_PARAMETERS.items()}
 """Every plan value the validation may fit, by name."""
 
 CALIBRATED = ("water_starting_time_s", "opening_rate_pu_per_s", "closing_rate_pu_per_s",

@@ -30,6 +30,10 @@ def _start(plan):
     return 0.5
 
 
+def _plan_share(plan):
+    return plan.governor.derivative_frequency_share
+
+
 def apply(plan, v):
     # the plan reads the ends 0 and 1 as the words 'error' and 'frequency'
     return with_values(plan, "governor", derivative_on=float(v["derivative_on_frequency_share"]))
@@ -67,7 +71,8 @@ HYPOTHESIS = Hypothesis(
                "share of the droop term the PID's derivative leaves out (0 on the error, 1 on "
                "the frequency only)",
                "a frequency step with gate feedback (the derivative's kick on the droop "
-               "feedback while the gate moves)", edge_ok=True),),
+               "feedback while the gate moves)", edge_ok=True,
+               neutral=_plan_share),),
     apply,
     "after a frequency step the PID output, past its jump, is pulled back more or less than "
     "the model's while the gate moves (the derivative's kick on the droop feedback); the gate "

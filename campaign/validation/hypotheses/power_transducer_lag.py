@@ -15,8 +15,10 @@ def apply(plan, v):
 
 HYPOTHESIS = Hypothesis(
     "power_transducer_lag",
-    (Parameter("lag_s", 0.0, 2.0, _start, "first-order lag of the power measurement"),),
+    (Parameter("lag_s", 0.0, 2.0, _start, "first-order lag of the power measurement",
+               neutral=0.0),),
     apply,
     "the measured power lags the model's mechanical power by a fixed time constant",
     "the sweep (phase of power above 0.5 Hz) or a gate-control ramp",
+    delays=("TU_pelec",),
 )

@@ -40,9 +40,10 @@ def evidence(plan, traces, sims, values, tests):
 
 HYPOTHESIS = Hypothesis(
     "servo_dead_time",
-    (Parameter("dead_time_s", 0.0, 1.0, _start, "dead time of the servomotor"),),
+    (Parameter("dead_time_s", 0.0, 1.0, _start, "dead time of the servomotor", neutral=0.0),),
     apply,
     "the gate starts moving later than the PID output; every transient of gate and power lags",
     "any frequency step or load step (gate against PID output)",
     evidence,
+    delays=("gate",),
 )

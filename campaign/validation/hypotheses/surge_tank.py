@@ -49,7 +49,7 @@ def plausible(plan, traces, values, tests):
 HYPOTHESIS = Hypothesis(
     "surge_tank",
     (Parameter("tunnel_water_starting_time_s", 1.0, 60.0, _tunnel_start,
-               "headrace tunnel water starting time"),
+               "headrace tunnel water starting time", neutral=0.0),
      Parameter("tank_filling_time_s", 20.0, 3000.0, _tank_start,
                "surge chamber storage constant A_s Hr / Qr"),
      # the tunnel's friction damps the mass oscillation: a tank without it oscillates on

@@ -22,7 +22,8 @@ def apply(plan, v):
 
 HYPOTHESIS = Hypothesis(
     "tailwater_rise",
-    (Parameter("rise_m_per_m3s", 0.0, 0.05, _rise_start, "tailwater rise with flow"),
+    (Parameter("rise_m_per_m3s", 0.0, 0.05, _rise_start, "tailwater rise with flow",
+               neutral=0.0),
      Parameter("lag_s", 0.0, 120.0, _lag_start, "time constant of the level",
                consistent=False)),
     apply,

@@ -85,7 +85,8 @@ def plausible(plan, traces, values, tests):
 
 HYPOTHESIS = Hypothesis(
     "turbine_characteristic",
-    (Parameter("power_gain", 0.8, 1.2, _one, "power at a stroke over the plan's"),
+    (Parameter("power_gain", 0.8, 1.2, _one, "power at a stroke over the plan's",
+               neutral=1.0),
      Parameter("head_exponent", 0.5, 2.5, _exponent,
                "exponent of the head in the power at a flow (1: Equation 7)",
                "tests at two gross heads (the example's Tests #5-#6 at 66 m, the others at "
