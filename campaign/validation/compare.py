@@ -90,30 +90,42 @@ def iec_window_errors(time_s, measured, simulated, start_s, transient_s) -> dict
     return out
 
 
-def lag_s(time_s, measured, simulated, start_s, max_lag_s=2.0) -> float:
-    """Delay of the measured response behind the simulated one, by cross-correlation [s].
+def lag_s(time_s, measured, simulated, start_s, max_lag_s=2.0, window_s=None) -> float:
+    """Delay of the measured response behind the simulated one [s]: the shift of the model's
+    change that fits the measured change best (least squares, refined between samples).
 
-    Positive when the measurement lags the model. Both signals are taken after the
-    disturbance, less their initial levels.
+    Positive when the measurement lags the model. Both signals are taken as their changes
+    from their levels over the 5 s before the disturbance, after it (over ``window_s`` after
+    it if given); NaN when either does not move.
     """
     t = np.asarray(time_s, dtype=float)
     dt = float(np.median(np.diff(t)))
-    after = t >= start_s
-    a = np.asarray(measured, dtype=float)[after]
-    b = np.asarray(simulated, dtype=float)[after]
-    a = a - a[0]
-    b = b - b[0]
-    if not np.any(a) or not np.any(b):
-        return float("nan")
+    pre = (t < start_s) & (t >= start_s - 5.0)
+    a = np.asarray(measured, dtype=float)
+    b = np.asarray(simulated, dtype=float)
+    a = a - (np.mean(a[pre]) if pre.any() else a[0])
+    b = b - (np.mean(b[pre]) if pre.any() else b[0])
+    end = t[-1] if window_s is None else start_s + window_s
+    after = np.nonzero((t >= start_s) & (t <= end))[0]
     n = int(max_lag_s / dt)
-    lags = np.arange(-n, n + 1)
-    scores = np.empty(lags.size)
-    for i, k in enumerate(lags):
-        if k >= 0:
-            scores[i] = np.dot(a[k:], b[: b.size - k])
-        else:
-            scores[i] = np.dot(a[: a.size + k], b[-k:])
-    j = int(np.argmax(scores))
+    if after.size < 2 * n + 4 or not np.any(a[after]) or not np.any(b[after]):
+        return float("nan")
+    # the model's change shifted by k samples, b[i - k] (its first and last values held
+    # beyond its ends), against the measured one: sum (a - b_k)^2 for every k at once
+    # (the cross term by FFT, the shifted b's energy by a cumulative sum)
+    from scipy.signal import correlate
+
+    aw = a[after]
+    padded = np.concatenate([np.full(n, b[0]), b, np.full(n, b[-1])])
+    seg = padded[after[0]:after[0] + aw.size + 2 * n]  # seg[j + m] = b[after[0] + j - (n - m)]
+    cross = correlate(seg, aw, mode="valid", method="fft")  # m = n - k, 0..2n
+    energy = np.concatenate([[0.0], np.cumsum(seg * seg)])
+    m = np.arange(2 * n + 1)
+    sse = float(aw @ aw) + (energy[m + aw.size] - energy[m]) - 2.0 * cross
+    lags = n - m
+    order = np.argsort(lags)
+    lags, scores = lags[order], sse[order]
+    j = int(np.argmin(scores))
     # parabolic refinement between samples
     if 0 < j < lags.size - 1:
         y0, y1, y2 = scores[j - 1], scores[j], scores[j + 1]

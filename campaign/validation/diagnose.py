@@ -15,11 +15,14 @@ still misses beyond its tolerance is the ``remainder``, reported beside them); o
 
 from __future__ import annotations
 
+import itertools
+import math
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import SimulationError
 from ..plan.schema import Plan
 from ..progress import Progress, no_progress
 from ..trace import Trace
@@ -28,7 +31,7 @@ from . import tolerance as tol
 from .fit import (
     Dataset,
     at_step,
-    correlation_length,
+    effective_samples,
     fit_parameters,
     noise_floor,
     nrmse_table,
@@ -62,6 +65,13 @@ class Diagnosis:
     baseline_judgement: dict = field(default_factory=dict)
     extended_judgement: dict = field(default_factory=dict)
     remainder: list = field(default_factory=list)
+    misfit: list = field(default_factory=list)
+    """What the final model misses beyond the noise (:func:`~.tolerance.misfit_left`)."""
+    estimates: dict = field(default_factory=dict)
+    """The causes' values once the conventions the data support are accounted for (name ->
+    values): the estimates of the unit's own parameters, which ``uncertainty`` is of;
+    ``causes`` are the values the extended model uses, fitted within the plan's
+    conventions."""
 
 
 def diagnose(
@@ -102,10 +112,11 @@ def diagnose(
     base_res = residuals(ds, plan)
     base_vec = stack(base_res)
     base_cost = float(base_vec @ base_vec)
-    n_eff = max(base_vec.size / correlation_length(base_vec), 10.0)
+    n_eff = max(effective_samples(base_res), 10.0)
     by_name = {h.name: h for h in library}
     selected: dict = {}
     uncertainty: dict = {}
+    corrections: dict = {}
     trials: list[Trial] = []
     cost, bic, k_total = base_cost, information_criterion(base_cost, n_eff, 0), 0
     current_res = base_res
@@ -128,8 +139,12 @@ def diagnose(
             fast_res = residuals(ds, current_fast)
             # the longest fits first (the most grid points), so that the workers end together
             order = sorted(remaining, key=lambda h: -len(start_grid(h, plan)))
-            jobs = [(selected, h, rnd, current_res, fast_res, bic, k_total, n_eff, base_within)
-                    for h in order]
+            # the conventions that best explain what the current model misses: every cause
+            # must still matter with them in the model
+            null = _conventions_null(ds, current_fast, fast_res, n_eff, fast_plan, selected,
+                                     by_name)
+            jobs = [(selected, h, rnd, current_res, fast_res, bic, k_total, n_eff, base_within,
+                     null) for h in order]
             stage = f"Diagnosis round {rnd}: hypotheses"
             progress(stage, 0, len(jobs))
             round_trials = []
@@ -146,18 +161,28 @@ def diagnose(
             best = min(keep, key=lambda t: t.bic)
             selected = {**best.joint, best.name: best.values}
             uncertainty = {**best.joint_uncertainty, best.name: best.uncertainty}
+            corrections = dict(best.corrections)
             k_total += len(by_name[best.name].parameters)
             # the causes' values polished at the plan's own step (the search's step biases
             # them a little, and a bias left would read as a further cause)
             progress(f"Diagnosis round {rnd}: causes refitted at the plan's step", 0, None,
                      ", ".join(selected))
             selected, cost = _refit(ds, plan, selected, by_name, max_iterations=3)
+            # a cause found before may have stood in for the one found now: each is judged
+            # again beside the others, and dropped when it is no longer needed
+            dropped = _backward(ds, fast_plan, selected, by_name, n_eff, rnd, best.name)
+            if dropped:
+                trials += dropped
+                for t in dropped:
+                    selected.pop(t.name)
+                    uncertainty.pop(t.name, None)
+                    k_total -= len(by_name[t.name].parameters)
+                selected, cost = _refit(ds, plan, selected, by_name, max_iterations=3)
             bic = information_criterion(cost, n_eff, k_total)
             current_res = residuals(ds, hyp.apply_all(plan, selected, library))
-            # a hypothesis that did not lower the information criterion at all is not tried
-            # again: the causes found only take more of the misfit away from it
-            promising = {t.name for t in round_trials if t.delta_bic < 0}
-            remaining = [r for r in remaining if r.name != best.name and r.name in promising]
+            # every other hypothesis is tried again beside the causes found: a second effect
+            # can be masked by the first one's misfit (its grid's every point made it worse)
+            remaining = [r for r in remaining if r.name != best.name]
     finally:
         if pool is not None:
             pool.close()
@@ -190,9 +215,93 @@ def diagnose(
     else:
         verdict = "unexplained"
     ext_vec = stack(ext_res)
+    estimates = {name: {k: _bounded(by_name[name], k, v + corrections.get(f"{name}.{k}", 0.0))
+                        for k, v in values.items()} for name, values in selected.items()}
+    noise = {key: ds.noise[key] / ds.scale[key] for key in ext_res}
+    left = tol.misfit_left(plan, ext_res, noise, ext_judged)
     return Diagnosis(verdict, selected, uncertainty, trials, nrmse_table(base_res),
                      nrmse_table(ext_res), base_cost, float(ext_vec @ ext_vec), floor, current,
-                     warnings, base_judged, ext_judged, rest)
+                     warnings, base_judged, ext_judged, rest, left, estimates)
+
+
+def _conventions_null(ds, current_fast, fast_res, n_eff: float, fast_plan=None,
+                      selected: dict | None = None, by_name: dict | None = None) -> dict:
+    """The modelling conventions the data support together on the current model, each within
+    its plausible range (:func:`.conventions.best_combination`, from one simulation of each
+    at its standard deviation, the residual's variance per independent sample its cost over
+    ``n_eff``), and the current model with them: ``amounts`` (name -> amount), its stacked
+    ``cost`` (at the search step) and the conventions' ``penalty`` (the sum of their squared
+    amounts in standard deviations, their prior improbability). No convention when together
+    they do not lower the information criterion (the linearisation failed); a convention
+    that is on or off (:attr:`~.conventions.Convention.switch`) tried both ways. The causes
+    found so far (``selected``, on ``fast_plan``) are refitted with the conventions: a cause
+    may have stood in for one of them (a lower rate limit for a valve that saturates
+    smoothly), and is worth less beside it."""
+    from .conventions import CONVENTIONS, best_combination, combined, variant
+
+    r0 = stack(fast_res)
+    cost0 = float(r0 @ r0)
+    none = {"amounts": {}, "cost": cost0, "penalty": 0.0}
+    columns = {}
+    for conv in CONVENTIONS:
+        try:
+            ds_k, plan_k = variant(ds, current_fast, conv, conv.std)
+            columns[conv.name] = stack(residuals(ds_k, plan_k)) - r0
+        except (SimulationError, ValueError):
+            continue
+    amounts = best_combination(columns, r0, cost0 / n_eff)
+    stds = {c.name: c.std for c in CONVENTIONS}
+    # a convention that is on or off (the valve's smooth saturation) is tried both ways
+    switches = [c.name for c in CONVENTIONS if c.switch and c.name in columns]
+    best = none
+    ic_best = n_eff * math.log(max(cost0, 1e-300))
+    for on in itertools.product((False, True), repeat=len(switches)):
+        trial = {n: a for n, a in amounts.items() if n not in switches}
+        trial.update({n: 1.0 for n, flag in zip(switches, on, strict=True) if flag})
+        if not trial:
+            continue
+        try:
+            if selected:
+                cost = _refitted_cost(ds, fast_plan, trial, selected, by_name)
+            else:
+                ds_n, plan_n = combined(ds, current_fast, trial, lambda p: p)
+                r = stack(residuals(ds_n, plan_n))
+                cost = float(r @ r)
+        except (SimulationError, ValueError):
+            continue
+        penalty = float(sum((a / stds[n]) ** 2 for n, a in trial.items()))
+        ic = n_eff * math.log(max(cost, 1e-300)) + penalty
+        if ic < ic_best:
+            best, ic_best = {"amounts": trial, "cost": cost, "penalty": penalty}, ic
+    return best
+
+
+def _refitted_cost(ds, fast_plan, amounts: dict, selected: dict, by_name: dict) -> float:
+    """The stacked cost of the causes ``selected`` refitted (a few iterations) with the
+    conventions ``amounts`` in the model."""
+    from .conventions import combined
+
+    keys = [(name, p) for name in selected for p in by_name[name].parameters]
+    labels = [f"{name}.{p.name}" for name, p in keys]
+    library = by_name.values()
+    ds_n, _ = combined(ds, fast_plan, amounts, lambda p: p)
+
+    def build(values):
+        fitted: dict = {}
+        for name, p in keys:
+            fitted.setdefault(name, {})[p.name] = values[f"{name}.{p.name}"]
+        return combined(ds, fast_plan, amounts, lambda p: hyp.apply_all(p, fitted, library))[1]
+
+    fit = fit_parameters(ds_n, build, labels, [p.lower for _, p in keys],
+                         [p.upper for _, p in keys],
+                         [selected[name][p.name] for name, p in keys], max_iterations=3)
+    return fit.cost
+
+
+def _bounded(h, name: str, value: float) -> float:
+    """``value`` within the physical range of ``h``'s parameter ``name``."""
+    p = {p.name: p for p in h.parameters}[name]
+    return float(min(max(value, p.lower), p.upper))
 
 
 POWER_ACCURACY_PU = 0.002
@@ -217,6 +326,229 @@ def _refit(ds, base: Plan, selected: dict, by_name: dict,
                          max_iterations=max_iterations)
     return ({name: {p.name: fit.values[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
              for name in selected}, fit.cost)
+
+
+def _backward(ds, fast_plan, selected: dict, by_name: dict, n_eff: float, rnd: int,
+              newest: str) -> list[Trial]:
+    """The causes that the others, once refitted, no longer need, dropped one at a time (the
+    least needed first), as trials that say why: beside the others the information criterion
+    does not improve by the margin with it, or the model with it and without it differ by
+    less than :data:`~.trial.MATERIAL_TOLERANCE` of some judged figure's tolerance, or the
+    modelling conventions explain what it adds as well (:func:`_conventions_null`). A cause
+    found before may have stood in for the one found now, and the one found now may have
+    needed an earlier cause's error."""
+    from .trial import BIC_MARGIN, MATERIAL_TOLERANCE, _sims
+
+    library = by_name.values()
+    out: list[Trial] = []
+    current = dict(selected)
+    while len(current) > 1:
+        with_plan = hyp.apply_all(fast_plan, current, library)
+        sims_with = _sims(ds, with_plan)
+        if sims_with is None:
+            break
+        res_with = residuals(ds, with_plan, sims=sims_with)
+        cost_with = float(stack(res_with) @ stack(res_with))
+        k_with = sum(len(by_name[n].parameters) for n in current)
+        worst = None
+        for name in current:
+            others = {n: v for n, v in current.items() if n != name}
+            k_own = len(by_name[name].parameters)
+            without = hyp.apply_all(fast_plan, others, library)
+            sims_without = _sims(ds, without)
+            if sims_without is None:
+                continue
+            res = residuals(ds, without, sims=sims_without)
+            cost = float(stack(res) @ stack(res))
+            delta = (information_criterion(cost_with, n_eff, k_with)
+                     - information_criterion(cost, n_eff, k_with - k_own))
+            share = tol.effect(ds.plan, ds.traces, sims_with, sims_without, ds.tests).share
+            reasons = []
+            beside = ", ".join(others)
+            if not delta < -BIC_MARGIN:
+                reasons.append(f"information criterion {delta:+.1f} with it beside {beside} "
+                               f"(needs < {-BIC_MARGIN:g})")
+            if share < MATERIAL_TOLERANCE:
+                reasons.append(f"beside {beside} it changes no judged figure by "
+                               f"{100 * MATERIAL_TOLERANCE:.0f} % of its tolerance (at most "
+                               f"{100 * share:.0f} %)")
+            if not reasons:
+                null = _conventions_null(ds, without, res, n_eff, fast_plan, others, by_name)
+                if null["amounts"]:
+                    gain = (n_eff * math.log(null["cost"] / max(cost_with, 1e-300))
+                            + null["penalty"] - k_own * math.log(n_eff))
+                    if gain < BIC_MARGIN:
+                        reasons.append(f"beside {beside} the modelling conventions explain what "
+                                       f"it adds about as well (information criterion "
+                                       f"{-gain:+.1f} against them)")
+                        delta = max(delta, -gain)
+            if reasons and (worst is None or delta > worst[1]):
+                worst = (name, delta, reasons)
+        if worst is None:
+            break
+        name, delta, reasons = worst
+        why = f"dropped once {newest} was found: " if name != newest else "dropped: "
+        out.append(Trial(name, rnd, dict(current[name]), {}, cost_with, math.inf, delta, 0.0,
+                         0, 0, False, reasons=[why + r for r in reasons]))
+        current.pop(name)
+    return out
+
+
+def _conventions_null(ds, current_fast, fast_res, n_eff: float, fast_plan=None,
+                      selected: dict | None = None, by_name: dict | None = None) -> dict:
+    """The modelling conventions the data support together on the current model, each within
+    its plausible range (:func:`.conventions.best_combination`, from one simulation of each
+    at its standard deviation, the residual's variance per independent sample its cost over
+    ``n_eff``), and the current model with them: ``amounts`` (name -> amount), its stacked
+    ``cost`` (at the search step) and the conventions' ``penalty`` (the sum of their squared
+    amounts in standard deviations, their prior improbability). No convention when together
+    they do not lower the information criterion (the linearisation failed); a convention
+    that is on or off (:attr:`~.conventions.Convention.switch`) tried both ways. The causes
+    found so far (``selected``, on ``fast_plan``) are refitted with the conventions: a cause
+    may have stood in for one of them (a lower rate limit for a valve that saturates
+    smoothly), and is worth less beside it."""
+    from .conventions import CONVENTIONS, best_combination, combined, variant
+
+    r0 = stack(fast_res)
+    cost0 = float(r0 @ r0)
+    none = {"amounts": {}, "cost": cost0, "penalty": 0.0}
+    columns = {}
+    for conv in CONVENTIONS:
+        try:
+            ds_k, plan_k = variant(ds, current_fast, conv, conv.std)
+            columns[conv.name] = stack(residuals(ds_k, plan_k)) - r0
+        except (SimulationError, ValueError):
+            continue
+    amounts = best_combination(columns, r0, cost0 / n_eff)
+    stds = {c.name: c.std for c in CONVENTIONS}
+    # a convention that is on or off (the valve's smooth saturation) is tried both ways
+    switches = [c.name for c in CONVENTIONS if c.switch and c.name in columns]
+    best = none
+    ic_best = n_eff * math.log(max(cost0, 1e-300))
+    for on in itertools.product((False, True), repeat=len(switches)):
+        trial = {n: a for n, a in amounts.items() if n not in switches}
+        trial.update({n: 1.0 for n, flag in zip(switches, on, strict=True) if flag})
+        if not trial:
+            continue
+        try:
+            if selected:
+                cost = _refitted_cost(ds, fast_plan, trial, selected, by_name)
+            else:
+                ds_n, plan_n = combined(ds, current_fast, trial, lambda p: p)
+                r = stack(residuals(ds_n, plan_n))
+                cost = float(r @ r)
+        except (SimulationError, ValueError):
+            continue
+        penalty = float(sum((a / stds[n]) ** 2 for n, a in trial.items()))
+        ic = n_eff * math.log(max(cost, 1e-300)) + penalty
+        if ic < ic_best:
+            best, ic_best = {"amounts": trial, "cost": cost, "penalty": penalty}, ic
+    return best
+
+
+def _refitted_cost(ds, fast_plan, amounts: dict, selected: dict, by_name: dict) -> float:
+    """The stacked cost of the causes ``selected`` refitted (a few iterations) with the
+    conventions ``amounts`` in the model."""
+    from .conventions import combined
+
+    keys = [(name, p) for name in selected for p in by_name[name].parameters]
+    labels = [f"{name}.{p.name}" for name, p in keys]
+    library = by_name.values()
+    ds_n, _ = combined(ds, fast_plan, amounts, lambda p: p)
+
+    def build(values):
+        fitted: dict = {}
+        for name, p in keys:
+            fitted.setdefault(name, {})[p.name] = values[f"{name}.{p.name}"]
+        return combined(ds, fast_plan, amounts, lambda p: hyp.apply_all(p, fitted, library))[1]
+
+    fit = fit_parameters(ds_n, build, labels, [p.lower for _, p in keys],
+                         [p.upper for _, p in keys],
+                         [selected[name][p.name] for name, p in keys], max_iterations=3)
+    return fit.cost
+
+
+def _bounded(h, name: str, value: float) -> float:
+    """``value`` within the physical range of ``h``'s parameter ``name``."""
+    p = {p.name: p for p in h.parameters}[name]
+    return float(min(max(value, p.lower), p.upper))
+
+
+POWER_ACCURACY_PU = 0.002
+"""Accuracy of the measured initial power, which sets the replay's operating point [pu]."""
+
+
+def _refit(ds, base: Plan, selected: dict, by_name: dict,
+           max_iterations: int = 6) -> tuple[dict, float]:
+    """The selected causes' parameters fitted together from their values (at ``base``'s
+    step), and the cost there."""
+    keys = [(name, p) for name in selected for p in by_name[name].parameters]
+    labels = [f"{name}.{p.name}" for name, p in keys]
+
+    def build(values):
+        fitted: dict = {}
+        for name, p in keys:
+            fitted.setdefault(name, {})[p.name] = values[f"{name}.{p.name}"]
+        return hyp.apply_all(base, fitted, by_name.values())
+
+    fit = fit_parameters(ds, build, labels, [p.lower for _, p in keys], [p.upper for _, p in keys],
+                         [selected[name][p.name] for name, p in keys],
+                         max_iterations=max_iterations)
+    return ({name: {p.name: fit.values[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
+             for name in selected}, fit.cost)
+
+
+def _backward(ds, fast_plan, selected: dict, by_name: dict, n_eff: float, rnd: int,
+              newest: str) -> list[Trial]:
+    """The causes found before ``newest`` that the others no longer need, dropped one at a
+    time (the least needed first), as trials that say why: without it the information
+    criterion does not rise by the margin, or the model with it and without it differ by
+    less than :data:`~.trial.MATERIAL_TOLERANCE` of some judged figure's tolerance."""
+    from .trial import BIC_MARGIN, MATERIAL_TOLERANCE, _sims
+
+    library = by_name.values()
+    out: list[Trial] = []
+    current = dict(selected)
+    while len(current) > 1:
+        with_plan = hyp.apply_all(fast_plan, current, library)
+        sims_with = _sims(ds, with_plan)
+        if sims_with is None:
+            break
+        res_with = residuals(ds, with_plan, sims=sims_with)
+        cost_with = float(stack(res_with) @ stack(res_with))
+        k_with = sum(len(by_name[n].parameters) for n in current)
+        worst = None
+        for name in current:
+            if name == newest:
+                continue
+            others = {n: v for n, v in current.items() if n != name}
+            without = hyp.apply_all(fast_plan, others, library)
+            sims_without = _sims(ds, without)
+            if sims_without is None:
+                continue
+            res = residuals(ds, without, sims=sims_without)
+            cost = float(stack(res) @ stack(res))
+            delta = (information_criterion(cost_with, n_eff, k_with)
+                     - information_criterion(cost, n_eff, k_with - len(by_name[name].parameters)))
+            share = tol.effect(ds.plan, ds.traces, sims_with, sims_without, ds.tests).share
+            reasons = []
+            if not delta < -BIC_MARGIN:
+                reasons.append(f"information criterion {delta:+.1f} with it beside "
+                               f"{', '.join(others)} (needs < {-BIC_MARGIN:g})")
+            if share < MATERIAL_TOLERANCE:
+                reasons.append(f"beside {', '.join(others)} it changes no judged figure by "
+                               f"{100 * MATERIAL_TOLERANCE:.0f} % of its tolerance (at most "
+                               f"{100 * share:.0f} %)")
+            if reasons and (worst is None or delta > worst[1]):
+                worst = (name, delta, reasons)
+        if worst is None:
+            break
+        name, delta, reasons = worst
+        out.append(Trial(name, rnd, dict(current[name]), {}, cost_with, math.inf, delta, 0.0,
+                         0, 0, False, reasons=[f"dropped once {newest} was found: " + r
+                                               for r in reasons]))
+        current.pop(name)
+    return out
 
 
 def _systematic(ds, fast_plan, selected: dict, traces: dict, by_name: dict) -> dict:

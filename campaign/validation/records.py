@@ -31,6 +31,11 @@ class Cause(Record):
     name: str
     parameters: dict[str, Number] = {}
     uncertainty: dict[str, Number] = {}
+    estimate: dict[str, Number] = {}
+    """The parameters once the modelling conventions the data support are accounted for:
+    the estimates of the unit's own values, which ``uncertainty`` is of (``parameters`` are
+    the extended model's, fitted within the plan's conventions); the parameters themselves
+    in a validation written before."""
     evidence: str = ""
     signature: str = ""
 
@@ -62,6 +67,18 @@ class Trial(Record):
     reasons: list[str] = []
     per_test: dict[str, dict[int, Number]] = {}
     correlation: dict[str, Number] = {}
+    significance: Number = None
+    """The largest distance of a parameter from its neutral value, in honest uncertainties
+    (None when the trial stopped before)."""
+    effect_share: Number = None
+    """Its largest change of a judged figure, as a share of that figure's tolerance."""
+    conventions: dict[str, dict[str, Number]] = {}
+    """Its parameters refitted with each modelling convention moved by one standard
+    deviation."""
+    convention_amounts: dict[str, Number] = {}
+    """The conventions' amounts the data support with it, in standard deviations."""
+    corrected: dict[str, Number] = {}
+    """Its parameters with those conventions in the model."""
 
 
 class Judgement(Record):
@@ -96,6 +113,17 @@ class Remainder(Record):
     max_error: Number = None
     max_error_time_s: Number = None
     initial_pu: Number = None
+
+
+class Misfit(Record):
+    """A test signal the final model misses beyond the noise: its residual's RMS over the
+    noise's, and its largest judged figure as a share of that figure's tolerance."""
+
+    test: int
+    signal: str
+    noise_ratio: Number
+    tolerance_share: Number = None
+    figure: str = ""
 
 
 class Cost(Record):
@@ -188,6 +216,8 @@ class Validation(Record):
     """The plan's ``validation`` section the models were judged against."""
     judgement: dict[int, dict[str, Judgements]] = {}
     remainder: list[Remainder] = []
+    misfit: list[Misfit] = []
+    """What the final model misses beyond the noise, by test signal, the largest first."""
     cost: Cost | None = None
     calibration: Calibration | None = None
     comparison: dict[int, ModelComparisons] = {}

@@ -56,6 +56,13 @@ def periodic(test) -> bool:
     return "step" not in procedure(test.disturbance).families
 
 
+ON_RANGE = ("head",)
+"""Signals judged on their range in every test, transient throughout: the net head's change
+after a step is a water hammer of a second or two and a steady change of a few thousandths,
+as small as its transducer's noise, so that a share of that change measures the noise and
+the spike's sampling, not the model."""
+
+
 def judge_signal(time_s, measured, simulated, start_s, tolerance, *, periodic_test=False,
                  filter_hz=2.0, transient_share=1 / 3) -> SignalJudgement:
     """The windowed errors of one signal against ``tolerance`` (a
@@ -103,7 +110,8 @@ def judge(plan, traces: dict, sims: dict, tests=None) -> dict[int, dict[str, Sig
     for n in tests or sorted(traces):
         test, tr, sim = plan.test(n), traces[n], sims[n]
         out[n] = {sig: judge_signal(tr.time_s, tr.signals[sig], sim.signals[sig], test.start_s,
-                                    v.tolerance_of(sig), periodic_test=periodic(test),
+                                    v.tolerance_of(sig),
+                                    periodic_test=periodic(test) or sig in ON_RANGE,
                                     filter_hz=v.filter_hz, transient_share=v.transient_share)
                   for sig in signals_of(test, tr)}
     return out
@@ -123,3 +131,85 @@ def remainder(judgements: dict) -> list[dict]:
              "max_error_time_s": j.max_error_time_s, "initial_pu": j.initial_pu}
             for n, by_sig in judgements.items() for sig, j in by_sig.items() if not j.within]
     return sorted(rows, key=lambda r: -r["max_error"])
+
+
+@dataclass(frozen=True)
+class Effect:
+    """How much a cause changes what the tolerance judges: the largest change of a judged
+    figure (``figure`` of ``signal`` in Test #``test``) as a ``share`` of its limit."""
+
+    share: float
+    test: int | None = None
+    signal: str = ""
+    figure: str = ""
+
+
+def effect(plan, traces: dict, sims_with: dict, sims_without: dict, tests=None) -> Effect:
+    """The engineering scale of a cause: the model with it (``sims_with``) judged against the
+    model without it (``sims_without``) by the plan's tolerance, on every test's compared
+    signals; the largest figure as a share of its limit.
+
+    A cause whose effect is a small share of the tolerance does not change what an engineer
+    accepts or refuses, however significant it is statistically.
+    """
+    v = plan.validation
+    best = Effect(0.0)
+    for n in tests or sorted(traces):
+        test, tr = plan.test(n), traces[n]
+        for sig in signals_of(test, tr):
+            tol = v.tolerance_of(sig)
+            j = judge_signal(tr.time_s, sims_with[n].signals[sig], sims_without[n].signals[sig],
+                             test.start_s, tol, periodic_test=periodic(test) or sig in ON_RANGE,
+                             filter_hz=v.filter_hz, transient_share=v.transient_share)
+            for name, value, limit in (("transient_mae", j.transient_mae, tol.transient_mae),
+                                       ("steady_me", j.steady_me, tol.steady_me),
+                                       ("max_error", j.max_error, tol.max_error),
+                                       ("initial_pu", abs(j.initial_pu), tol.initial_pu)):
+                if math.isfinite(value) and value / limit > best.share:
+                    best = Effect(float(value / limit), n, sig, name)
+    return best
+
+
+BEYOND_NOISE = 2.0
+"""A test signal's misfit is real when its RMS is at least this many times its noise's."""
+RESOLUTION = 1e-3
+"""The smallest noise a recorded signal is credited with, as a share of its range: a signal
+the bench computes (the island's frequency) has none of its own, and a misfit of a few
+thousandths of its range is within what its model and its recording resolve."""
+
+
+FIGURE_WORDS = {"transient_mae": "the transient mean absolute error",
+                "steady_me": "the steady-state mean error",
+                "max_error": "the largest error",
+                "initial_pu": "the level before the disturbance"}
+"""The judged figures, as a test engineer says them."""
+
+
+def misfit_left(plan, residuals: dict, noise: dict, judgements: dict) -> list[dict]:
+    """What a model misses beyond the noise, test signal by test signal, the largest first.
+
+    ``residuals`` are the diagnosis' normalised residuals by (test, signal), ``noise`` the
+    noise's standard deviation in the same normalisation (at least :data:`RESOLUTION`);
+    each row has ``test``, ``signal``,
+    ``noise_ratio`` (the residual's RMS over the noise's) and, from ``judgements``,
+    ``tolerance_share`` (the largest judged figure as a share of its limit) with ``figure``.
+    Only the pairs whose misfit is at least :data:`BEYOND_NOISE` times the noise.
+    """
+    v = plan.validation
+    rows = []
+    for (n, sig), e in residuals.items():
+        if n not in judgements or sig not in judgements[n]:
+            continue
+        rms = float(np.sqrt(np.mean(np.square(e))))
+        ratio = rms / max(noise.get((n, sig), 0.0), RESOLUTION)
+        if ratio < BEYOND_NOISE:
+            continue
+        j, tol = judgements[n][sig], v.tolerance_of(sig)
+        shares = [(j.transient_mae / tol.transient_mae, "transient_mae"),
+                  (j.steady_me / tol.steady_me, "steady_me"),
+                  (j.max_error / tol.max_error, "max_error"),
+                  (abs(j.initial_pu) / tol.initial_pu, "initial_pu")]
+        share, figure = max(((s, f) for s, f in shares if math.isfinite(s)), default=(0.0, ""))
+        rows.append({"test": n, "signal": sig, "noise_ratio": ratio,
+                     "tolerance_share": float(share), "figure": figure})
+    return sorted(rows, key=lambda r: -r["noise_ratio"])

@@ -12,28 +12,48 @@ fitted *together with* the parameters of the causes already selected
 3. every figure that decides is then computed at the plan's own step.
 
 A hypothesis becomes a cause only when all of these hold (its trial's ``reasons`` say which
-failed):
+failed). The first are the fit's:
 
 * its information criterion improves on the current model's by more than ``BIC_MARGIN``
   (``n ln(cost) + k ln(n)``, ``n`` the residual's independent samples);
 * it removes at least ``MIN_SHARE`` of the misfit beyond the noise *on the test signals it
   changes* (a remainder elsewhere, that no hypothesis explains, does not count against it);
-* held-out tests agree: fitted without one test, it still lowers that test's residual, for
-  the majority of the tests it changes;
-* its parameters agree across the tests that identify them (no more than a third of those
+* held-out tests agree: fitted without one test, it still lowers that test's residual for
+  at least half of the tests it changes, and their cost falls in all;
+* its parameters agree across the tests that identify them (no more than half of those
   tests' own estimates farther than ``CONSISTENCY`` from the joint value, or three of their
   standard deviations): a stand-in that absorbs a mismatch of the base model fits each test
-  with another value (one test in a few may see a nonlinear effect, a backlash, too faintly
-  for its linearised estimate);
-* it lowers the NRMSE of some test signal by at least ``MATERIAL`` (0.3 % of its range):
-  near the noise floor the criterion above finds any small improvement significant;
-* its values are physically plausible: inside their range, not at one of its bounds (where a
-  fit that found no optimum stops), and by the hypothesis' own test
+  with another value (a nonlinear effect, a backlash, is seen too faintly by some tests for
+  their linearised estimates);
+* it lowers the NRMSE of some test signal by at least ``MATERIAL`` (0.3 % of its range);
+* its values are inside their range, not at one of its bounds (where a fit that found no
+  optimum stops); a calibration of the base model (:attr:`Hypothesis.calibrates`) only when
+  the plan's model is beyond its tolerance.
+
+Then the statistician's, which make the diagnosis a test with a low false-discovery rate on
+units whose conventions the nameplate does not state (:mod:`campaign.validation.conventions`):
+
+* **significance**: a parameter is away from its neutral value (where the hypothesis is
+  absent) by at least ``Z_SIGNIFICANT`` honest standard uncertainties. The honest
+  uncertainty is the sandwich estimate of the structured residual
+  (:func:`~campaign.validation.fit.hac_covariance`), widened by the held-out tests'
+  spread, with the modelling conventions integrated out as nuisance parameters of one
+  standard deviation each (:func:`~campaign.validation.conventions.marginal`) and
+  ``PRIOR_SHARE`` of their prior spread added; the value judged is the one corrected for
+  the conventions the data support (the uncertainty reported adds the whole spread);
+* **not a convention**: it beats the modelling conventions that best explain the current
+  model's misfit together (each within its plausible range, charged its prior
+  improbability) by the information criterion's margin;
+* **plausible**: by the hypothesis' own test on that corrected value
   (:attr:`Hypothesis.plausible`: a rate limit the recorded gate speed never reaches is no
   rate limit, a surge tank's period is within what the records show);
-* a calibration of the base model (:attr:`Hypothesis.calibrates`: the turbine's
-  characteristic) only when the plan's model is beyond its tolerance: where the methodology
-  leaves the modelling open, every model differs from the unit by a few per cent.
+* **material**: the model with it and without it differ by at least ``MATERIAL_TOLERANCE``
+  of some judged figure's tolerance (:func:`~campaign.validation.tolerance.effect`);
+* **not contradicted**: a cause that delays a signal (:attr:`Hypothesis.delays`) is refused
+  where the measured signal leads the model's in most step tests.
+
+After each round the causes found before are judged again beside the new one, and dropped
+when they are no longer needed (:func:`campaign.validation.diagnose._backward`).
 """
 
 from __future__ import annotations
@@ -47,10 +67,12 @@ import numpy as np
 from ..errors import SimulationError
 from ..plan.schema import Plan
 from . import hypotheses as hyp
+from . import tolerance as tol
 from .fit import correlation_length, fit_parameters, residuals, stack
+from .replay import replay
 
 BIC_MARGIN = 10.0
-MIN_SHARE = 0.3
+MIN_SHARE = 0.1
 """A cause removes at least this share of the misfit beyond the noise on the signals it
 changes."""
 CONSISTENCY = 0.3
@@ -98,6 +120,19 @@ class Trial:
     per_test: dict = field(default_factory=dict)
     correlation: dict = field(default_factory=dict)
     evaluations: int = 0
+    significance: float | None = None
+    """The largest distance of a parameter from its neutral value, in honest uncertainties."""
+    effect_share: float | None = None
+    """The cause's largest change of a judged figure, as a share of its tolerance."""
+    conventions: dict = field(default_factory=dict)
+    """Its parameters as each convention, moved by its standard deviation, moves them
+    (convention -> values)."""
+    convention_amounts: dict = field(default_factory=dict)
+    """The conventions' amounts the data support, in standard deviations (name -> amount)."""
+    corrected: dict = field(default_factory=dict)
+    """Its parameters with those conventions in the model (linearised)."""
+    corrections: dict = field(default_factory=dict)
+    """Every fitted parameter's correction for those conventions (label -> change)."""
 
 
 def information_criterion(cost: float, n_eff: float, k: int) -> float:
@@ -187,7 +222,7 @@ def try_job(args) -> Trial:
 
 
 def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, fast_res, bic, k_total,
-         n_eff, base_within=False) -> Trial:
+         n_eff, base_within=False, null=None) -> Trial:
     """Fit hypothesis ``h`` with the selected causes' parameters (see the module)."""
     keys = _keys(selected, by_name, h)
     labels = [f"{name}.{p.name}" for name, p in keys]
@@ -276,6 +311,7 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
     joint_unc = {name: {p.name: fit.uncertainty[f"{name}.{p.name}"] for n2, p in keys if n2 == name}
                  for name in selected}
     wins, n_cv, per_test, correlation = 0, 0, {}, {}
+    held_gain = 0.0
     if fit.jacobian is not None and not reasons:
         rows = ds.rows()
         x, r, jac = fit.x, fit.residual, fit.jacobian
@@ -300,8 +336,10 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
                 continue
             n_cv += 1
             wins += int(a2 < b2)
-        if len(ds.tests) > 1 and not (n_cv > 0 and wins > n_cv / 2):
-            reasons.append(f"held-out tests: {wins} of {n_cv} improve")
+            held_gain += b2 - a2
+        if len(ds.tests) > 1 and not (n_cv > 0 and wins >= n_cv / 2 and held_gain > 0):
+            reasons.append(f"held-out tests: {wins} of {n_cv} improve"
+                           + ("" if held_gain > 0 else ", and their cost rises in all"))
         folds = np.array(folds)
         if folds.shape[0] > 1:
             jack = np.sqrt((folds.shape[0] - 1) / folds.shape[0]
@@ -335,7 +373,7 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
             scale = max(abs(joint_value), 1e-3 * span[i])
             off = [n for n, (v, s) in per_test[name].items()
                    if abs(v - joint_value) > max(CONSISTENCY * scale, 3 * s)]
-            if len(per_test[name]) > 1 and len(off) > len(per_test[name]) / 3:
+            if len(per_test[name]) > 1 and len(off) > len(per_test[name]) / 2:
                 listing = ", ".join(f"#{n}: {per_test[name][n][0]:.3g}" for n in sorted(per_test[name]))
                 reasons.append(f"{name} differs from test to test ({listing}; joint "
                                f"{joint_value:.3g})")
@@ -358,11 +396,322 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
     if h.calibrates and base_within and not reasons:
         reasons.append(f"a calibration of {h.calibrates}: the plan's model is within its "
                        "tolerance, where the modelling choices leave room")
-    if h.plausible is not None and not reasons:
-        why = h.plausible(plan, ds.traces, ours, ds.tests)
+    significance, effect_share, moves, amounts, corrected = None, None, {}, {}, {}
+    ours_corrected: dict = {}
+    if not reasons and fit.jacobian is not None:
+        # the honest uncertainty: the fit's with the modelling conventions integrated out,
+        # and the value once the conventions the data support are in the model
+        moves, columns = convention_moves(ds, fast_plan, keys, by_name, h, labels, values, fit)
+        evals += len(moves)
+        fit_unc = {k.split(".", 1)[1]: fit.uncertainty[k] for k in own}
+        if columns:
+            corrected, marg, amounts = _with_conventions(fit, keys, labels, own, uncertainty,
+                                                         joint_unc, columns)
+            ours_corrected = {k.split(".", 1)[1]: v for k, v in corrected.items() if k in own}
+            for key in labels:
+                name, pname = key.split(".", 1)
+                target = uncertainty if name == h.name else joint_unc.get(name, {})
+                u = target.get(pname)
+                if u is not None and np.isfinite(u):
+                    target[pname] = float(max(u, marg[key]))
+        # and the conventions' prior spread (what each, moved by one standard deviation,
+        # moves the value by) in quadrature: a real unit's conventions are the family's only
+        # approximately, and the data's evidence about them is only as good
+        judged = dict(uncertainty)
+        for key in labels:
+            spread = math.sqrt(sum((m[key] - values[key]) ** 2 for m in moves.values()))
+            name, pname = key.split(".", 1)
+            target = uncertainty if name == h.name else joint_unc.get(name, {})
+            u = target.get(pname)
+            if u is not None and np.isfinite(u):
+                if name == h.name:
+                    judged[pname] = float(math.hypot(u, PRIOR_SHARE * spread))
+                target[pname] = float(math.hypot(u, spread))
+        significance, why = _significance(h, plan, ours, ours_corrected or ours, fit_unc,
+                                          judged, moves, amounts)
         if why:
             reasons.append(why)
+    if h.plausible is not None and not reasons:
+        # judged on the estimate of the unit's value (the conventions the data support in)
+        why = h.plausible(plan, ds.traces, ours_corrected or ours, ds.tests)
+        if why:
+            reasons.append(why)
+    if not reasons and null and null.get("amounts"):
+        # the cause with the conventions the data support beside it, against the conventions
+        # that best explain the misfit without it, each charged its prior improbability
+        delta, n = _against_conventions(ds, fast_plan, keys, by_name, h, values, corrected,
+                                        amounts, null, n_eff, build_fast)
+        evals += n
+        if delta is not None and delta < BIC_MARGIN:
+            from .conventions import CONVENTIONS
+
+            said = {c.name: c for c in CONVENTIONS}
+            top = sorted(null["amounts"].items(),
+                         key=lambda kv: -abs(kv[1]) / said[kv[0]].std)[:3]
+            words = ", ".join(said[n].said(a) for n, a in top)
+            reasons.append(
+                f"not distinguishable from a modelling convention: the conventions that best "
+                f"explain the misfit ({words}) explain it about as well (information "
+                f"criterion {-delta:+.1f} with it beside them, needs < {-BIC_MARGIN:g})")
+    if not reasons:
+        sims_with = _sims(ds, build_fast(values))
+        sims_without = _sims(ds, current_fast)
+        evals += 2
+        if sims_with is None or sims_without is None:
+            reasons.append("cannot be simulated at the search step")
+        else:
+            eff = tol.effect(plan, ds.traces, sims_with, sims_without, ds.tests)
+            effect_share = eff.share
+            if eff.share < MATERIAL_TOLERANCE:
+                reasons.append(
+                    f"changes no judged figure by {100 * MATERIAL_TOLERANCE:.0f} % of its "
+                    f"tolerance (at most {100 * eff.share:.0f} %, {eff.figure} of {eff.signal} "
+                    f"in Test #{eff.test}): it does not matter at the engineering scale")
+            elif h.delays:
+                why = _contradicted(h, plan, ds, sims_without)
+                if why:
+                    reasons.append(why)
     return Trial(h.name, rnd, ours, uncertainty, cost, new_bic, new_bic - bic, float(share),
                  wins, n_cv, not reasons, fit.warnings, reasons, joint, joint_unc,
                  {k: {n: v for n, (v, _) in d.items()} for k, d in per_test.items()},
-                 correlation, evals)
+                 correlation, evals, significance, effect_share,
+                 {c: {k.split(".", 1)[1]: v for k, v in m.items() if k in own}
+                  for c, m in moves.items()}, amounts, ours_corrected,
+                 {k: v - values[k] for k, v in corrected.items()})
+
+
+Z_SIGNIFICANT = 3.0
+"""A cause's parameter is away from its neutral value by at least this many of its honest
+standard uncertainties (the fit's, the conventions' and the systematic ones together)."""
+PRIOR_SHARE = 0.5
+"""The share of the conventions' prior spread (what each, moved by one standard deviation,
+moves a value by) that the significance counts beside the marginal uncertainty; the
+uncertainty reported counts all of it. Linearised moves of conventions the data determine
+overstate it; the share is set on the fleet of independent plants
+(``benchmarks/diagnosis_power.py``) so that the false-discovery rate stays within 2 % while
+the reported 95 % intervals hold the hidden value in at least 90 % of its plants."""
+MATERIAL_TOLERANCE = 0.25
+"""A cause changes some judged figure (a transient or steady error, the largest error, an
+initial level) by at least this share of its tolerance."""
+
+
+def convention_moves(ds, fast_plan, keys, by_name, h, labels, values, fit):
+    """Each convention moved by its standard deviation (:mod:`.conventions`): the fit's
+    parameters as a Gauss-Newton step from the fit moves them (convention -> label ->
+    value), and the residual's change (convention -> column), the convention's column of
+    the nuisance Jacobian."""
+    from .conventions import CONVENTIONS, refitted, with_causes
+
+    lower = np.array([p.lower for _, p in keys])
+    span = np.array([p.upper for _, p in keys]) - lower
+    moves, columns = {}, {}
+    for conv in CONVENTIONS:
+        try:
+            ds_k, model = with_causes(ds, fast_plan, conv, conv.std,
+                                      lambda p: _builder(p, keys, by_name, h)(values))
+            res = _safe_residuals(ds_k, model)
+        except ValueError:  # an amount the plan refuses
+            res = None
+        if res is None:
+            continue
+        r_k = stack(res)
+        # the linear sensitivity, not clipped at the range's bounds: a value at a bound
+        # (a share of 1) moves as much as any other, in whichever direction
+        moved = lower + span * (fit.x + refitted(fit.jacobian, fit.residual, r_k))
+        moves[conv.name] = dict(zip(labels, map(float, moved), strict=True))
+        columns[conv.name] = r_k - fit.residual
+    return moves, columns
+
+
+def _with_conventions(fit, keys, labels, own, uncertainty, joint_unc, columns):
+    """The fit with the conventions as nuisance parameters (:func:`.conventions.marginal`):
+    every parameter's corrected value and its marginal uncertainty (label -> value, label ->
+    std) and the conventions' posterior amounts (name -> standard deviations, those of the
+    hypothesis' first parameter's solve).
+
+    The residual's honest variance per unit of ``J^T J`` is the one each parameter's own fit
+    uncertainty implies (structured residuals, held-out tests counted); each parameter is
+    corrected and integrated with its own, so that a poorly identified shape parameter (a
+    resonance's damping) does not inflate another's."""
+    from .conventions import marginal
+
+    lower = np.array([p.lower for _, p in keys])
+    span = np.array([p.upper for _, p in keys]) - lower
+    jac = fit.jacobian
+    inv = np.linalg.pinv(jac.T @ jac)
+    plain = float(fit.residual @ fit.residual) / max(fit.residual.size - len(labels), 1)
+    names = list(columns)
+    nuisance = np.column_stack([columns[n] for n in names])
+    corrected, marg, post = {}, {}, None
+    for i, key in enumerate(labels):
+        name, pname = key.split(".", 1)
+        u = (uncertainty if key in own else joint_unc.get(name, {})).get(pname)
+        scale = ((u / span[i]) ** 2 / inv[i, i] if u is not None and np.isfinite(u)
+                 and inv[i, i] > 0 else plain)
+        step, cov, amounts = marginal(jac, fit.residual, nuisance, max(scale, 1e-300))
+        corrected[key] = float(lower[i] + span[i] * np.clip(fit.x[i] + step[i], 0.0, 1.0))
+        marg[key] = float(span[i] * math.sqrt(max(cov[i, i], 0.0)))
+        if post is None and key in own:
+            post = dict(zip(names, map(float, amounts), strict=True))
+    return corrected, marg, post or {}
+
+
+def _against_conventions(ds, fast_plan, keys, by_name, h, values, corrected, amounts, null,
+                         n_eff, build_fast):
+    """The information criterion's gain of a cause over the conventions alone: ``(delta,
+    evaluations)`` (``delta`` None when it cannot be computed).
+
+    The conventions alone are ``null`` (:func:`campaign.validation.diagnose._conventions_null`:
+    their amounts, the current model's cost with them and their penalty, the sum of their
+    squared amounts in standard deviations). With the cause, the better of the cause alone
+    (its search-step cost, no penalty) and the cause corrected with the conventions the data
+    support beside it (``amounts`` in standard deviations, realised)."""
+    from .conventions import CONVENTIONS, combined
+
+    stds = {c.name: c.std for c in CONVENTIONS}
+    evals = 0
+    res = _safe_residuals(ds, build_fast(values))
+    evals += 1
+    if res is None:
+        return None, evals
+    ic_alt = n_eff * math.log(max(_cost(res), 1e-300))
+    moved = {k: a * stds[k] for k, a in (amounts or {}).items() if abs(a) > 1e-3}
+    if moved and corrected:
+        try:
+            ds_c, model = combined(ds, fast_plan, moved,
+                                   lambda p: _builder(p, keys, by_name, h)(corrected))
+            res_c = _safe_residuals(ds_c, model)
+        except ValueError:
+            res_c = None
+        evals += 1
+        if res_c is not None:
+            ic_alt = min(ic_alt, n_eff * math.log(max(_cost(res_c), 1e-300))
+                         + sum(a * a for k, a in amounts.items() if k in moved))
+    ic_null = n_eff * math.log(max(null["cost"], 1e-300)) + null["penalty"]
+    return ic_null - ic_alt - len(h.parameters) * math.log(n_eff), evals
+
+
+def _significance(h, plan, values: dict, corrected: dict, fit_unc: dict, unc: dict,
+                  moves: dict, amounts: dict):
+    """(the largest of the parameters' distances from their neutral values in honest
+    uncertainties, why the cause is not significant or None).
+
+    The distance is the corrected value's (the conventions the data support in the model)
+    in the marginal uncertainty (the conventions integrated out); a cause that is
+    significant on its fit alone but not so is not distinguishable from a convention."""
+    from .conventions import CONVENTIONS
+
+    rows = []
+    for p in h.parameters:
+        neutral = p.neutral_value(plan)
+        if neutral is None:
+            continue
+        u, u_fit = unc.get(p.name), fit_unc.get(p.name)
+        d = abs(corrected[p.name] - neutral)
+        z = d / u if u is not None and np.isfinite(u) and u > 0 else 0.0
+        d_fit = abs(values[p.name] - neutral)
+        z_fit = d_fit / u_fit if u_fit is not None and np.isfinite(u_fit) and u_fit > 0 else 0.0
+        rows.append((z, z_fit, p, neutral, u))
+    if not rows:
+        return None, None
+    z, z_fit, p, neutral, u = max(rows, key=lambda r: r[0])
+    if z >= Z_SIGNIFICANT:
+        return float(z), None
+    shown = f"{u:.2g}" if u is not None and np.isfinite(u) else "unknown"
+    if z_fit >= Z_SIGNIFICANT and moves:
+        said = {c.name: c for c in CONVENTIONS}
+        key = f"{h.name}.{p.name}"
+        # the conventions that move it most, with the amounts the data support
+        pull = sorted(((abs(m[key] - values[p.name]) * max(abs(amounts.get(c, 0.0)), 1.0), c)
+                       for c, m in moves.items() if key in m), reverse=True)[:2]
+        words = " and ".join(said[c].said(said[c].std * amounts.get(c, 1.0)) for _, c in pull)
+        return float(z), (
+            f"not distinguishable from a modelling convention: {p.name} = "
+            f"{values[p.name]:.3g} on its fit, {corrected[p.name]:.3g} +/- {shown} with the "
+            f"conventions the data allow ({words} move it most): {z:.1f} uncertainties from "
+            f"{neutral:.3g} (needs {Z_SIGNIFICANT:g})")
+    return float(z), (f"{p.name} = {corrected[p.name]:.3g} +/- {shown} is {z:.1f} "
+                      f"uncertainties from {neutral:.3g} (needs {Z_SIGNIFICANT:g}): not "
+                      "significant")
+
+
+def _sims(ds, plan) -> dict | None:
+    try:
+        return {n: replay(plan, plan.test(n), ds.traces[n]) for n in ds.tests}
+    except (SimulationError, ValueError):
+        return None
+
+
+def _contradicted(h, plan, ds, sims_without) -> str | None:
+    """Why a cause that delays signals contradicts the records (the measured signal leads
+    the model's in most of the step tests that show it), or None."""
+    from .compare import lag_s
+
+    leads = {}
+    for sig in h.delays:
+        for n in ds.tests:
+            test, tr = plan.test(n), ds.traces[n]
+            if sig not in tr.signals or not hyp.base.step_like(test):
+                continue
+            t = np.asarray(tr.time_s)
+            lag = lag_s(t, tr.signals[sig], sims_without[n].signals[sig], test.start_s,
+                        max_lag_s=1.0, window_s=30.0)
+            if np.isfinite(lag):
+                leads[(n, sig)] = lag
+    if not leads:
+        return None
+    dt = float(np.median(np.diff(np.asarray(ds.traces[ds.tests[0]].time_s))))
+    ahead = {k: v for k, v in leads.items() if v < -dt}
+    if len(ahead) * 2 <= len(leads):
+        return None
+    (n, sig), lag = min(ahead.items(), key=lambda kv: kv[1])
+    return (f"the measured {sig} leads the model's by {-lag:.2g} s in Test #{n} "
+            f"({len(ahead)} of {len(leads)} step tests): no delay explains a lead")
+
+
+def criteria() -> list[str]:
+    """The rules a hypothesis must meet to be named a cause, in words with their figures (the
+    report's validation chapter and README state them)."""
+    from .conventions import CONVENTIONS
+
+    conventions = ", ".join(c.said(c.std) for c in CONVENTIONS)
+    return [
+        f"Its information criterion (BIC, on the residual's independent samples) improves by "
+        f"more than {BIC_MARGIN:g}, it removes at least {100 * MIN_SHARE:.0f} % of the misfit "
+        f"beyond the noise on the signals it changes, and it lowers one signal's NRMSE by "
+        f"{100 * MATERIAL:.1g} % of its range.",
+        "Leaving each test out in turn, it still improves the test left out for at least half "
+        "of them, and their cost falls in all; each test that identifies its parameters gives "
+        f"about the same value (within {100 * CONSISTENCY:.0f} % or three of its standard "
+        "deviations, for at least half of them); its value is inside its physical range, "
+        "not at a bound.",
+        f"It is significant: one of its parameters is at least {Z_SIGNIFICANT:g} honest "
+        "standard uncertainties from its neutral value (where the cause is absent). The honest "
+        "uncertainty is the sandwich estimate of the structured residual (a Bartlett window "
+        "of ten correlation lengths), widened by the spread of the tests left out, with the "
+        "modelling conventions a nameplate does not state integrated out as nuisance "
+        f"parameters of one standard deviation each ({conventions}); the value judged is "
+        "the one corrected for the conventions the data support, and the uncertainty judged "
+        f"adds, in quadrature, {100 * PRIOR_SHARE:.0f} % of what each convention moved by one "
+        "standard deviation moves the value by (a real unit's conventions are only "
+        "approximately the family's; the share is set on a fleet of independent plants so "
+        "that the false-discovery rate stays within 2 %). The uncertainty reported adds all "
+        "of it.",
+        "It is not a modelling convention: with the conventions the data support beside it, "
+        "it beats the conventions that best explain the misfit without it (each within its "
+        "plausible range and charged its prior improbability) by the information "
+        f"criterion's margin of {BIC_MARGIN:g}.",
+        "It is physically plausible by its own test, on the corrected value (a rate limit the "
+        "recorded gate speed reaches and never exceeds, a surge period the records hold).",
+        f"It matters at the engineering scale: the model with it and without it differ by at "
+        f"least {100 * MATERIAL_TOLERANCE:.0f} % of the tolerance of some judged figure "
+        "(transient or steady error, largest error, initial level) of some test signal.",
+        "Its evidence does not contradict the data: a cause that delays a signal (a "
+        "transducer lag, a dead time) is refused where the measured signal leads the model's "
+        "in most step tests.",
+        "A calibration of the base model (the turbine's characteristic, the grid) is named "
+        "only where the plan's model is beyond its tolerance.",
+        "After each round every cause is judged again beside the others, refitted: one that "
+        "they no longer need (by the information criterion, the engineering scale or the "
+        "conventions) is dropped.",
+    ]

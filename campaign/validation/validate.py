@@ -44,6 +44,7 @@ from .records import (
     Cost,
     Judgement,
     Judgements,
+    Misfit,
     ModelComparisons,
     ModelFigures,
     Remainder,
@@ -51,6 +52,7 @@ from .records import (
     Validation,
 )
 from .replay import replay
+from .tolerance import FIGURE_WORDS
 
 OVERLAY_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pmec", "Sim_pelec")
 """The signals of a validation overlay (``validation/<N>.csv``) that the test recorded: the
@@ -172,6 +174,7 @@ def validate_run(
     evidence = {name: _evidence(name, plan, traces, base_sims, values, numbers, library)
                 for name, values in diag.causes.items()}
     causes = [Cause(name=name, parameters=values, uncertainty=diag.uncertainty.get(name, {}),
+                    estimate=diag.estimates.get(name, values),
                     evidence=evidence[name], signature=by_name[name].signature)
               for name, values in diag.causes.items()]
     change_nrmse, gain, comparison, figures = {}, {}, {}, {}
@@ -207,7 +210,10 @@ def validate_run(
                   residual_share_removed=t.excess_share,
                   cross_validation=f"{t.cv_wins}/{t.cv_tests}", kept=t.kept,
                   parameters=t.values, uncertainty=t.uncertainty, reasons=t.reasons,
-                  per_test=t.per_test, correlation=t.correlation)
+                  per_test=t.per_test, correlation=t.correlation,
+                  significance=t.significance, effect_share=t.effect_share,
+                  conventions=t.conventions, convention_amounts=t.convention_amounts,
+                  corrected=t.corrected)
             for t in sorted(diag.trials, key=lambda t: (t.round, t.delta_bic))
         ],
         tolerance=plan.validation.model_dump(mode="json"),
@@ -216,6 +222,7 @@ def validate_run(
                        for sig, j in by_sig.items()}
                    for n, by_sig in diag.baseline_judgement.items()},
         remainder=[Remainder(**r) for r in diag.remainder],
+        misfit=[Misfit(**r) for r in diag.misfit],
         cost=Cost(baseline=diag.baseline_cost, extended=diag.extended_cost,
                   noise=diag.noise_cost),
         calibration=Calibration(**calibration),
@@ -248,7 +255,12 @@ def _findings(diag: Diagnosis, evidence: dict, numbers) -> list[str]:
                    f"{'; '.join(j.failed)}.")
     for name, values in diag.causes.items():
         uncertainty = diag.uncertainty.get(name, {})
-        params = ", ".join(f"{k} = {v:.4g} +/- {uncertainty.get(k, float('nan')):.2g}"
+        estimate = diag.estimates.get(name, values)
+        params = ", ".join(f"{k} = {estimate.get(k, v):.4g} +/- "
+                           f"{uncertainty.get(k, float('nan')):.2g}"
+                           + (f" ({v:.4g} in the extended model)"
+                              if abs(estimate.get(k, v) - v) > 1e-3 * max(abs(v), 1e-9)
+                              else "")
                            for k, v in values.items())
         kept = [t for t in diag.trials if t.name == name and t.kept]
         support = ""
@@ -270,7 +282,26 @@ def _findings(diag: Diagnosis, evidence: dict, numbers) -> list[str]:
     elif diag.verdict == "unexplained":
         out.append("The plan's model is beyond its tolerance, and no hypothesis of the library "
                    "explains it: the cause is not named.")
+    if diag.misfit:
+        out.append(_misfit_sentence(diag))
     return out
+
+
+def _misfit_sentence(diag: Diagnosis) -> str:
+    """Where the final model's misfit is real (beyond the noise), and how far beyond the noise
+    and within or beyond the tolerance."""
+    rows = diag.misfit
+    shown = "; ".join(
+        f"{r['signal']} in Test #{r['test']} ({r['noise_ratio']:.1f} times its noise, "
+        f"{100 * r['tolerance_share']:.0f} % of its tolerance on "
+        f"{FIGURE_WORDS.get(r['figure'], r['figure'])})"
+        for r in rows[:4])
+    more = f" and {len(rows) - 4} other test signal(s)" if len(rows) > 4 else ""
+    what = "the extended model" if diag.causes else "the plan's model"
+    why = ("no further cause is significant" if diag.causes
+           else "no cause is significant, distinguishable from a modelling convention and "
+                "material at once")
+    return (f"A misfit beyond the noise that {what} leaves and that {why}: {shown}{more}.")
 
 
 def _write_validation(run_dir: Path, result: dict, numbers, traces, base, ext,
