@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from ...analysis.records import Figures
 from ...validation.records import Calibration
+from ...validation.tolerance import FIGURE_WORDS
+from ...validation.trial import criteria
 from ..formatting import fmt_fixed, fmt_value
 from .figure_list import FigureList
 from .validation_figures import validation_figures
@@ -47,7 +49,8 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
     fmt = fmt_value
     causes = []
     for c in v.causes:
-        params = [(k, fmt(val), fmt(c.uncertainty.get(k))) for k, val in c.parameters.items()]
+        params = [(k, fmt(c.estimate.get(k, val)), fmt(c.uncertainty.get(k)), fmt(val))
+                  for k, val in c.parameters.items()]
         causes.append({"name": c.name, "params": params, "evidence": c.evidence})
     kept = {c.name for c in v.causes}
     correlations = [(pair, fmt_fixed(r, 2)) for t in v.ranking if t.kept and t.name in kept
@@ -98,6 +101,11 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
            "filter_hz": fmt(v.tolerance.get("filter_hz")),
            "own": sorted(v.tolerance.get("signals", {}))},
         "calibration": calibration,
+        "criteria": criteria(),
+        "misfit": [(f"#{r.test}", SIGNAL_TEXT.get(r.signal, r.signal),
+                    fmt_fixed(r.noise_ratio, 1), _pct(r.tolerance_share),
+                    FIGURE_WORDS.get(r.figure, r.figure))
+                   for r in v.misfit],
         "side_by_side": side,
         "figures": validation_figures(run, figures, curves),
     }
