@@ -4,7 +4,7 @@ the option several commands parse alike (``--tests``)."""
 from __future__ import annotations
 
 import typer
-from typer.core import TyperCommand, TyperGroup, TyperOption
+from typer.core import TyperArgument, TyperCommand, TyperGroup, TyperOption
 
 from .. import __version__
 from ..errors import CampaignError
@@ -15,14 +15,17 @@ class _ReadableHelp:
     than ``{plan}``, and flags shown as flags, without a ``<bool>`` value."""
 
     def collect_usage_pieces(self, ctx):
-        return [p[1:-1] if p.startswith("{") and p.endswith("}") else p
-                for p in super().collect_usage_pieces(ctx)]
+        # {plan} -> PLAN's metavar as typed; {RUN_DIR}... (several) -> RUN_DIR...
+        return [p[1:p.index("}")] + p[p.index("}") + 1:] if p.startswith("{") and "}" in p
+                else p for p in super().collect_usage_pieces(ctx)]
 
     def get_params(self, ctx):
         params = super().get_params(ctx)
         for p in params:
             if isinstance(p, TyperOption) and p.is_flag and p.metavar is None:
                 p.metavar = ""
+            if isinstance(p, TyperArgument) and p.nargs == -1:  # run folders: <path>...
+                p.display_type_rich = lambda ctx: "<path>..."
         return params
 
 

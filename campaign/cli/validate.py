@@ -1,5 +1,6 @@
 """``campaign validate``: a bench run replayed on the plan's model, which is extended and
-calibrated where it differs."""
+calibrated where it differs; several run folders validated side by side, on this machine's
+cores or a Dask cluster (:mod:`campaign.validation.fleet`)."""
 
 from __future__ import annotations
 
@@ -9,12 +10,27 @@ import typer
 from rich.console import Console
 from rich.text import Text
 
+from ..errors import CampaignError
 from .core import _parse_tests
 from .outcome import _outcome
-from .output import Col, _bullets, _emit_json, _print, console, fit_table, percent
+from .output import (
+    Col,
+    _bullets,
+    _emit_json,
+    _plural,
+    _print,
+    _say,
+    console,
+    fit_table,
+    percent,
+)
 from .progress import ProgressLine
 
-WHY_NOT = (("no point of its range removes", "no: screened"), ("the noise's", "no: noise"),
+WHY_NOT = (("dropped", "no: dropped"),
+           ("not distinguishable from a modelling convention", "no: convention"),
+           ("uncertainties from", "no: not significant"),
+           ("changes no judged figure", "no: immaterial"), ("leads the model", "no: contradicted"),
+           ("no point of its range removes", "no: screened"), ("the noise's", "no: noise"),
            ("no point of its range can", "no: unstable"), ("cannot be simulated", "no: unstable"),
            ("information criterion", "no: BIC"), ("removes", "no: share"),
            ("lowers no signal", "no: noise"), ("held-out", "no: held-out"),
@@ -99,24 +115,114 @@ def render_validation(result: dict, out: Console) -> None:
     _bullets(out, Text("stale:", style="yellow"), v.stale_reports)
 
 
+def _causes(result: dict) -> str:
+    """A validation's causes with their fitted values, for one cell of the fleet's table."""
+    return "; ".join(f"{c['name']}: " + ", ".join(f"{k}={x:.4g}"
+                                                  for k, x in c["parameters"].items())
+                     for c in result["causes"])
+
+
+def render_fleet(results, out: Console) -> None:
+    """One row per run folder of a fleet (:func:`campaign.validation.fleet.validate_runs`):
+    its verdict and causes, or ``error`` for a run that could not be validated."""
+    style = {"extended": "bold green", "adequate": "green", "unexplained": "bold yellow"}
+    verdicts = [Text("error", style="bold red") if r.result is None else
+                Text(r.result["verdict"], style=style.get(r.result["verdict"], ""))
+                for r in results]
+    out.print(fit_table(f"Validation of {len(results)} run folders", [[
+        Col("run folder", [str(r.run_dir) for r in results], wrap=True, cap=None),
+        Col("verdict", verdicts),
+        Col("causes", ["" if r.result is None else _causes(r.result) or "-"
+                       for r in results], wrap=True, cap=None),
+    ]], out.width))
+    ok = sum(r.error is None for r in results)
+    _print(out, "Written: ", f"validation.json in {_plural(ok, 'run folder')}"
+           + (f"; {len(results) - ok} could not be validated" if ok < len(results) else ""))
+
+
 def validate_cmd(
-    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="A bench run folder "
-                                   "(campaign run PLAN --source bench)."),
+    run_dirs: list[Path] = typer.Argument(..., metavar="RUN_DIR", help="Bench run folders "
+                                          "(campaign run PLAN --source bench); several are "
+                                          "validated side by side."),
     tests: str | None = typer.Option(None, metavar="N,N...", help="Test numbers to use, "
-                                     "e.g. 1,2,3,4 (all if absent)."),
+                                     "e.g. 1,2,3,4 (all if absent), in every run folder."),
     write_plan: Path | None = typer.Option(None, "--write-plan", metavar="PLAN",
                                            help="Write the plan with the fitted extensions "
-                                           "here (must not exist)."),
-    as_json: bool = typer.Option(False, "--json", help="Print validation.json."),
+                                           "here (must not exist; one run folder only)."),
+    scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                         help="Validate on a Dask cluster, e.g. "
+                                         "tcp://10.0.0.5:8786 (the extra 'fleet': "
+                                         "distributed); its workers must see the run folders "
+                                         "at the same paths."),
+    workers: int | None = typer.Option(None, "--workers", metavar="N",
+                                       help="Processes on this machine: run folders "
+                                       "validated side by side, or one run's hypotheses "
+                                       "fitted side by side (every core if absent)."),
+    as_json: bool = typer.Option(False, "--json", help="Print validation.json (several run "
+                                 "folders: a list of run, validation and error)."),
 ):
-    """Replay a bench run on the plan's model, name what it gets wrong, extend and calibrate it."""
+    """Replay bench runs on their plan's model, name what it gets wrong, extend and calibrate
+    it."""
     with _outcome():
+        run_dir = run_dirs[0]
+        if workers is not None and workers < 1:
+            raise CampaignError(f"--workers {workers}: expected at least 1 process")
+        if scheduler is not None and workers is not None:
+            raise CampaignError("--workers counts this machine's processes; with --scheduler "
+                                "the cluster's workers validate: give one or the other")
+        if len(run_dirs) > 1:
+            if write_plan is not None:
+                raise CampaignError(f"--write-plan takes one run folder "
+                                    f"({len(run_dirs)} given)")
+            _validate_fleet(run_dirs, _parse_tests(tests), scheduler, workers, as_json)
+            return
         with ProgressLine() as bar:
-            from ..validation.validate import validate_run
+            if scheduler is None:
+                from ..validation.validate import validate_run
 
-            result = validate_run(run_dir, tests=_parse_tests(tests), write_plan=write_plan,
-                                  progress=bar)
+                result = validate_run(run_dir, tests=_parse_tests(tests),
+                                      write_plan=write_plan, progress=bar, workers=workers)
+            else:
+                result = _validate_on_cluster(run_dir, _parse_tests(tests), write_plan,
+                                              scheduler, bar)
         if as_json:
             _emit_json(result)
         else:
             render_validation(result, console)
+
+
+def _validate_on_cluster(run_dir: Path, tests, write_plan: Path | None, scheduler: str,
+                         bar) -> dict:
+    """One run folder validated by one job on the cluster; its errors raised here."""
+    from functools import partial
+
+    from ..validation.fleet import map_jobs
+    from ..validation.validate import validate_run
+
+    job = partial(validate_run, tests=tests, workers=1,
+                  write_plan=None if write_plan is None else write_plan.absolute())
+    [(_, result)] = map_jobs(job, [run_dir.absolute()], scheduler=scheduler, progress=bar,
+                             stage="Validating runs")
+    return result
+
+
+def _validate_fleet(run_dirs: list[Path], tests, scheduler: str | None,
+                    workers: int | None, as_json: bool) -> None:
+    """Several run folders: the table (or JSON list), one line on stderr per run folder that
+    could not be validated, and exit code 2 if there was one."""
+    from ..validation.fleet import validate_runs
+
+    with ProgressLine() as bar:
+        results = validate_runs(run_dirs, tests, scheduler=scheduler, workers=workers,
+                                progress=bar)
+    if as_json:
+        _emit_json([{"run": str(r.run_dir), "validation": r.result, "error": r.error}
+                    for r in results])
+    else:
+        render_fleet(results, console)
+    failed = [r for r in results if r.error is not None]
+    for r in failed:  # the run folder named once, in front
+        named = r.error.startswith(f"{r.run_dir}:")
+        _say(("error:", "bold red"), " ", r.error if named else f"{r.run_dir}: {r.error}")
+    if failed:
+        raise typer.Exit(2)
