@@ -57,17 +57,20 @@ class PlantCampaign:
 
 
 def write_plant_recordings(folder, effects: dict | None = None, tests=BASE_TESTS, seed: int = 1000,
-                           base: PlantParams | None = None, quiet: bool = False) -> PlantCampaign:
+                           base: PlantParams | None = None, quiet: bool = False,
+                           map_head: bool = False) -> PlantCampaign:
     """Write ``folder/plan.yaml`` (nameplate) and the chosen tests' recordings (no run).
 
     Test #N's noise has the seed ``seed + N``: the same noise in every case. ``quiet``: no
     noise, offsets or quantisation. ``base``: the nameplate plant (the default's if None).
+    ``map_head``: the plan maps the net head the bench records (see
+    :func:`tests.plant.plans.campaign_tests`).
     """
     folder = Path(folder)
     nameplate = base or PlantParams()
     truth = plant_with(effects, nameplate)
     t0 = time.process_time()
-    plan_path = write_plan(folder, nameplate)
+    plan_path = write_plan(folder, nameplate, map_head=map_head)
     plan = yaml.safe_load(plan_path.read_text())
     by_number = {t["number"]: t for t in plan["tests"]}
     written = []
@@ -79,11 +82,12 @@ def write_plant_recordings(folder, effects: dict | None = None, tests=BASE_TESTS
 
 def plant_campaign(folder, effects: dict | None = None, tests=BASE_TESTS, seed: int = 1000,
                    workers: int = 2, validate: bool = True, quiet: bool = False,
-                   base: PlantParams | None = None) -> PlantCampaign:
+                   base: PlantParams | None = None, map_head: bool = False) -> PlantCampaign:
     """Record the tests from the plant, run the plan on them and validate the run."""
     from campaign.runner import run_plan
 
-    c = write_plant_recordings(folder, effects, tests, seed, base=base, quiet=quiet)
+    c = write_plant_recordings(folder, effects, tests, seed, base=base, quiet=quiet,
+                               map_head=map_head)
     t1 = time.perf_counter()
     c.run_dir = c.folder / "run"
     run_plan(c.plan_path, c.run_dir, source="bench", tests=list(tests))

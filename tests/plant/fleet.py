@@ -204,13 +204,9 @@ def draw_plant(seed: int, family: str, index: int) -> FleetPlant:
 def record_plant(fp: FleetPlant, folder, tests=FLEET_TESTS) -> Path:
     """Write the plant's nameplate plan and its recordings of ``tests``; the plan's path."""
     folder = Path(folder)
-    plan_path = write_plan(folder, fp.nameplate, tests=tests, table_from=fp.conventional)
+    plan_path = write_plan(folder, fp.nameplate, tests=tests, table_from=fp.conventional,
+                           map_head=True)
     plan = yaml.safe_load(plan_path.read_text())
-    for t in plan["tests"]:  # the net head the bench records beside the CSV's channels
-        rec = t["recording"]
-        if rec["file"].endswith(".csv"):
-            rec["channels"].setdefault("head", {"name": "Net_head", "unit": "m"})
-    plan_path.write_text(yaml.safe_dump(plan, sort_keys=False, allow_unicode=True))
     by_number = {t["number"]: t for t in plan["tests"]}
     for n in tests:
         write_test_recording(fp.plant, plan, by_number[n], folder, fp.seed * 100 + n,

@@ -167,8 +167,10 @@ def nameplate_plan(p: PlantParams, step_s: float = STEP_S,
     return plan
 
 
-def campaign_tests() -> list[dict]:
-    """Tests #1-#6 of the example (shortened) and the added tests 21-26, with recordings."""
+def campaign_tests(map_head: bool = False) -> list[dict]:
+    """Tests #1-#6 of the example (shortened) and the added tests 21-28, with recordings;
+    ``map_head``: the plan maps the net head the bench records in every CSV file (otherwise
+    only Test #28's, the others' an unmapped channel)."""
     example = yaml.safe_load(EXAMPLE.read_text())
     tests = []
     for t in example["tests"]:
@@ -185,25 +187,27 @@ def campaign_tests() -> list[dict]:
         t["recording"] = {"file": f"bench/test{t['number']}.{ext}", "channels": chans}
         if ext == "csv":
             t["recording"]["time_channel"] = "Time"
+            if map_head:
+                chans["head"] = {"name": "Net_head", "unit": "m"}
         tests.append(t)
     for added in ADDED_TESTS:
         t = copy.deepcopy(added)
         t["recording"] = {"file": f"bench/test{t['number']}.csv", "time_channel": "Time",
                           "channels": copy.deepcopy(OPEN_LOOP_CHANNELS)}
-        if t["number"] == 28:  # the spiral case's pressure, read as the net head
+        if t["number"] == 28 or map_head:  # the spiral case's pressure, read as the net head
             t["recording"]["channels"]["head"] = {"name": "Net_head", "unit": "m"}
         tests.append(t)
     return tests
 
 
 def write_plan(folder, p: PlantParams, tests=None, step_s: float = STEP_S,
-               table_from: PlantParams | None = None) -> Path:
+               table_from: PlantParams | None = None, map_head: bool = False) -> Path:
     """Write ``folder/plan.yaml`` from the nameplate, with the chosen tests (all if None);
-    ``table_from`` see :func:`nameplate_plan`."""
+    ``table_from`` see :func:`nameplate_plan`, ``map_head`` :func:`campaign_tests`."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     plan = nameplate_plan(p, step_s, table_from)
-    every = campaign_tests()
+    every = campaign_tests(map_head)
     plan["tests"] = [t for t in every if tests is None or t["number"] in set(tests)]
     path = folder / "plan.yaml"
     path.write_text(yaml.safe_dump(plan, sort_keys=False, allow_unicode=True))
