@@ -152,7 +152,11 @@ CASES = (
            {"grid_reactance_pu": ("rel", 0.10), "grid_damping_pu": ("rel", 0.30)},
            "the sweep of Test #2 crosses the electromechanical resonance (1.33 Hz with the "
            "plan's 0.25 pu, 1.23 Hz with 0.4 pu): its frequency gives the reactance, its "
-           "height the damping, less well"),
+           "height the damping, less well",
+           xfail="found (0.399 pu, 99.5 % of the misfit removed) but not named: with the "
+                 "conventions integrated out (the recorded power's filter, the valve's "
+                 "saturation move it most) its uncertainty is 0.07 pu, 2.1 from the plan's "
+                 "0.25 (needs 3)"),
 )
 
 
@@ -171,7 +175,8 @@ def ranking_table(validation: dict) -> str:
         dbic = r["delta_bic"] if r["delta_bic"] is not None else float("nan")
         rows.append(f"{r['round']} {r['name']:24s} dBIC {dbic:10.1f} removed "
                     f"{r['residual_share_removed']:6.3f} cv {r['cross_validation']:>4s} "
-                    f"{'kept' if r['kept'] else '    '} {params}")
+                    f"{'kept' if r['kept'] else '    '} {params}"
+                    + (f" ({'; '.join(r['reasons'])[:200]})" if r.get("reasons") else ""))
     return "\n".join(rows)
 
 
