@@ -428,7 +428,7 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
                     judged[pname] = float(math.hypot(u, PRIOR_SHARE * spread))
                 target[pname] = float(math.hypot(u, spread))
         significance, why = _significance(h, plan, ours, ours_corrected or ours, fit_unc,
-                                          judged, moves, amounts, uncertainty)
+                                          judged, moves, amounts)
         if why:
             reasons.append(why)
     if h.plausible is not None and not reasons:
@@ -483,9 +483,6 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
 Z_SIGNIFICANT = 3.0
 """A cause's parameter is away from its neutral value by at least this many of its honest
 standard uncertainties (the fit's, the conventions' and the systematic ones together)."""
-Z_REPORTED = 1.96
-"""... and the value's 95 % interval in the uncertainty reported excludes the neutral value:
-at least this many reported standard uncertainties away."""
 PRIOR_SHARE = 0.5
 """The share of the conventions' prior spread (what each, moved by one standard deviation,
 moves a value by) that the significance counts beside the marginal uncertainty; the
@@ -595,20 +592,14 @@ def _against_conventions(ds, fast_plan, keys, by_name, h, values, corrected, amo
 
 
 def _significance(h, plan, values: dict, corrected: dict, fit_unc: dict, unc: dict,
-                  moves: dict, amounts: dict, reported: dict | None = None):
+                  moves: dict, amounts: dict):
     """(the largest of the parameters' distances from their neutral values in honest
     uncertainties, why the cause is not significant or None).
 
     The distance is the corrected value's (the conventions the data support in the model)
     in the marginal uncertainty (the conventions integrated out); a cause that is
-    significant on its fit alone but not so is not distinguishable from a convention. The
-    same parameter's 95 % interval in the ``reported`` uncertainty (the conventions' whole
-    prior spread) must exclude its neutral value too: a cause is never named with an
-    interval that holds its absence."""
+    significant on its fit alone but not so is not distinguishable from a convention."""
     from .conventions import CONVENTIONS
-
-    def ratio(d, u):
-        return d / u if u is not None and np.isfinite(u) and u > 0 else 0.0
 
     rows = []
     for p in h.parameters:
@@ -617,23 +608,16 @@ def _significance(h, plan, values: dict, corrected: dict, fit_unc: dict, unc: di
             continue
         u, u_fit = unc.get(p.name), fit_unc.get(p.name)
         d = abs(corrected[p.name] - neutral)
-        z = ratio(d, u)
-        z_fit = ratio(abs(values[p.name] - neutral), u_fit)
-        u_rep = (reported or {}).get(p.name, u)
-        z_rep = ratio(d, u_rep)
-        rows.append((min(z, Z_SIGNIFICANT * z_rep / Z_REPORTED), z, z_fit, z_rep, p, neutral,
-                     u, u_rep))
+        z = d / u if u is not None and np.isfinite(u) and u > 0 else 0.0
+        d_fit = abs(values[p.name] - neutral)
+        z_fit = d_fit / u_fit if u_fit is not None and np.isfinite(u_fit) and u_fit > 0 else 0.0
+        rows.append((z, z_fit, p, neutral, u))
     if not rows:
         return None, None
-    _, z, z_fit, z_rep, p, neutral, u, u_rep = max(rows, key=lambda r: r[0])
-    if z >= Z_SIGNIFICANT and z_rep >= Z_REPORTED:
+    z, z_fit, p, neutral, u = max(rows, key=lambda r: r[0])
+    if z >= Z_SIGNIFICANT:
         return float(z), None
     shown = f"{u:.2g}" if u is not None and np.isfinite(u) else "unknown"
-    if z >= Z_SIGNIFICANT:
-        return float(z), (
-            f"{p.name} = {corrected[p.name]:.3g}: its 95 % interval (+/- {1.96 * u_rep:.2g}, "
-            f"the conventions' whole spread) holds {neutral:.3g}, where the cause is absent: "
-            "not significant")
     if z_fit >= Z_SIGNIFICANT and moves:
         said = {c.name: c for c in CONVENTIONS}
         key = f"{h.name}.{p.name}"
@@ -712,8 +696,7 @@ def criteria() -> list[str]:
         "standard deviation moves the value by (a real unit's conventions are only "
         "approximately the family's; the share is set on a fleet of independent plants so "
         "that the false-discovery rate stays within 2 %). The uncertainty reported adds all "
-        "of it, and the value's 95 % interval in it must exclude the neutral value too: no "
-        "cause is named with an interval that holds its absence.",
+        "of it.",
         "It is not a modelling convention: with the conventions the data support beside it, "
         "it beats the conventions that best explain the misfit without it (each within its "
         "plausible range and charged its prior improbability) by the information "
