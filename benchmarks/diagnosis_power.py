@@ -19,7 +19,8 @@ The plants run on every core of this machine (``--workers``), or on a Dask clust
 package, e.g. started from the repository's root). ``--folder`` keeps every plant's run
 folder there; ``--reuse`` validates the run folders found there again instead of
 recording the plants anew (the same draws: the same ``--seed``). ``--json FILE`` writes
-every plant's outcome and the scores; ``--log FILE`` appends each outcome as it comes.
+every plant's outcome and the scores; ``--log FILE`` appends each outcome as it comes;
+``--rescore FILE`` prints a ``--json`` file's scores again without running anything.
 """
 
 from __future__ import annotations
@@ -83,7 +84,13 @@ def report(s: dict, outcomes: list, wall_s: float, out=sys.stdout) -> dict:
       f"{100 * r['power']:.1f} %, 95 % interval {100 * lo:.1f}-{100 * hi:.1f} %); a wrong "
       f"cause named in {s['wrong']} ({100 * r['wrong_rate']:.1f} %); parameter within its "
       f"tolerance {s['within']} of {s['checked']}, 95 % interval holding it "
-      f"{s['covered']} of {s['checked']} ({100 * r['coverage']:.1f} %)\n\n")
+      f"{s['covered']} of {s['checked']} ({100 * r['coverage']:.1f} %)\n")
+    if s.get("pair"):
+        w(f"two-effect plants: {s['pair']}; both hidden causes and only they named in "
+          f"{s['pair_alone']}; a wrong cause named in {s['pair_wrong']}; parameters within "
+          f"their tolerance {s['pair_within']} of {s['pair_checked']}, 95 % interval holding "
+          f"them {s['pair_covered']} of {s['pair_checked']}\n")
+    w("\n")
     w(f"{'hidden':44s} {'plants':>6s} {'alone':>6s} {'wrong':>6s} {'within':>7s} "
       f"{'covered':>8s}  smallest drawn\n")
     for key, row in sorted(s["per_hypothesis"].items()):
@@ -131,7 +138,14 @@ def main(argv=None) -> int:
     parser.add_argument("--json", type=Path, default=None, help="write the outcomes here")
     parser.add_argument("--log", type=Path, default=None,
                         help="append each plant's outcome here as it comes (JSON lines)")
+    parser.add_argument("--rescore", type=Path, default=None,
+                        help="print the scores of a --json file's outcomes again, run nothing")
     args = parser.parse_args(argv)
+    if args.rescore:
+        saved = json.loads(args.rescore.read_text())
+        outcomes = saved["outcomes"]
+        report(score([o for o in outcomes if not o.get("error")]), outcomes, saved["wall_s"])
+        return 0
     pairs = args.pairs if args.pairs is not None else args.plants // 5
     with tempfile.TemporaryDirectory() as tmp:
         root = (args.folder or Path(tmp)).absolute()

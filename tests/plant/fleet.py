@@ -297,7 +297,9 @@ def score(outcomes: list[dict]) -> dict:
     overall and per hypothesis, and the confusion matrix (hidden -> named -> count)."""
     control = [o for o in outcomes if o["family"] == "control"]
     effect = [o for o in outcomes if o["family"] != "control"]
-    out = {"control": len(control), "effect": len(effect)}
+    single = [o for o in effect if o["family"] == "effect"]
+    out = {"control": len(control), "effect": len(single),
+           "pair": len(effect) - len(single)}
     out["false_discoveries"] = sum(bool(o["named"]) for o in control)
     out["verdict_right"] = sum(o["verdict"] == ("adequate" if o["baseline_within"]
                                                 else "unexplained") and not o["named"]
@@ -321,11 +323,11 @@ def score(outcomes: list[dict]) -> dict:
         cell[label] = cell.get(label, 0) + 1
     out["per_hypothesis"] = per
     out["confusion"] = confusion
-    out["alone"] = sum(r["alone"] for r in per.values())
-    out["wrong"] = sum(r["wrong"] for r in per.values())
-    out["checked"] = sum(r["checked"] for r in per.values())
-    out["within"] = sum(r["within"] for r in per.values())
-    out["covered"] = sum(r["covered"] for r in per.values())
+    # the rates are the one-effect family's; the two-effect family's beside them
+    for prefix, keep in (("", lambda k: "+" not in k), ("pair_", lambda k: "+" in k)):
+        rows = [r for k, r in per.items() if keep(k)]
+        for figure in ("alone", "wrong", "checked", "within", "covered"):
+            out[prefix + figure] = sum(r[figure] for r in rows)
     return out
 
 
