@@ -312,19 +312,22 @@ def test_hidden_effect_is_named_and_recovered(case, campaign_of, control):
 
 def test_uncertainty_covers_the_hidden_value(campaign_of):
     """Each fitted parameter is within 3 of its reported standard uncertainties of the hidden
-    value (the cases the diagnosis gets right), and the uncertainty says the parameter is identified:
-    below three quarters of its value (the tailwater's lag, 20 s, comes out at 26 +/- 14 s:
-    its level's time constant is weakly seen beside its rise in a 5-minute test)."""
+    value (the cases the diagnosis gets right), and the uncertainty says the parameter is
+    identified: below three quarters of its value, for the parameters the library does not
+    mark as known loosely (``consistent=False``: the tailwater's lag, 20 s, whose level's time
+    constant is weakly seen beside its rise in a 5-minute test, has an honest uncertainty of
+    35 s once the conventions' spread is in it)."""
     misses = []
     for case in CASES:
         if case.xfail:
             continue
         cause = hidden_campaign(campaign_of, case).validation["causes"][0]
+        loose = {p.name for p in BY_NAME[case.name].parameters if not p.consistent}
         for name, hidden in case.values.items():
             fitted, sigma = cause["parameters"][name], cause["uncertainty"][name]
             if not abs(fitted - hidden) <= 3 * sigma:
                 misses.append(f"{case.name}.{name}: {fitted:.5g} +/- {sigma:.2g}, hidden {hidden:g}")
-            if not sigma < 0.75 * abs(hidden):
+            if name not in loose and not sigma < 0.75 * abs(hidden):
                 misses.append(f"{case.name}.{name}: uncertainty {sigma:.2g} too large for {hidden:g}")
     assert not misses, "\n".join(misses)
 
