@@ -711,7 +711,7 @@ def criteria() -> list[str]:
         "in most step tests.",
         "A calibration of the base model (the turbine's characteristic, the grid) is named "
         "only where the plan's model is beyond its tolerance.",
-        "After each round every cause is judged again beside the others, refitted: one that "
-        "they no longer need (by the information criterion, the engineering scale or the "
-        "conventions) is dropped.",
+        "After each round the causes found before are judged again beside the new one, "
+        "refitted: one that the others no longer need (by the information criterion or the "
+        "engineering scale) is dropped.",
     ]
