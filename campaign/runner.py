@@ -100,13 +100,21 @@ def simulate_plan(
 ) -> dict[int, SimulationResult]:
     """Simulate the plan's tests (all, or the numbers given), in the plan's order.
 
-    ``file`` disturbances are read relative to ``plan_dir``.
+    ``file`` disturbances are read relative to ``plan_dir``; a ``playback`` is driven by its
+    test's recording (:func:`campaign.validation.replay.replay`: from the record's operating
+    point, as its recorder records).
     """
     progress = progress or no_progress
     chosen = [t for t in plan.tests if tests is None or t.number in set(tests)]
     results = {}
     for i, test in enumerate(chosen):
         progress("Simulating", i, len(chosen), f"#{test.number} {test.title}")
+        if test.disturbance.kind == "playback":  # the recording drives it, as it happened
+            from .bench import load_bench_test
+            from .validation.replay import replay
+
+            results[test.number] = replay(plan, test, load_bench_test(plan, test, plan_dir))
+            continue
         signal = None
         if test.disturbance.kind == "file":
             signal = read_signal_file(Path(plan_dir), test)
@@ -208,7 +216,7 @@ def _input_files(plan: Plan, chosen: Iterable[int], source: str,
     for t in plan.tests:
         if t.number not in wanted:
             continue
-        if source == "bench" and t.recording is not None:
+        if t.recording is not None and (source == "bench" or t.disturbance.kind == "playback"):
             declared = t.recording.file
             files.append((declared, plan_dir / declared))
             if (t.recording.format or "") == "comtrade" or \
@@ -348,6 +356,7 @@ def write_run_folder(folder: Path, plan_path: Path, plan: Plan, source: str, tra
                 "signals": sorted(trace.signals),
                 "initial_conditions": _initial_conditions(plan, number, trace),
                 "stop_time_s": trace.stop_time_s,
+                "recorded_rate_hz": getattr(trace, "recorded_rate_hz", None),
                 "notes": list(trace.notes),
             })
         mirror, copies = rf.copy_inputs(tmp, plan_dir, inputs)

@@ -104,7 +104,7 @@ BASES: dict[str, Base] = {b.name: b for b in (
     Base("power", "rated_turbine_power_mw", "MW", "rated turbine power", ("MW", "pu", "%"),
          also=("load steps", "droop")),
     Base("frequency", "rated_frequency_hz", "Hz", "rated frequency", ("pu", "Hz", "mHz", "%")),
-    Base("head", "rated_net_head_m", "m", "rated net head", ("m", "pu", "%")),
+    Base("head", "rated_net_head_m", "m", "rated net head", ("m", "bar", "pu", "%")),
     Base("flow", "rated_flow_m3s", "m3/s", "rated flow", ("m3/s", "pu", "%")),
     Base("stroke", None, "mm", "servomotor stroke, 0 pu at stroke_closed_mm and 1 pu at "
          "stroke_open_mm", ("mm", "%", "pu"), reference="gate"),

@@ -14,7 +14,7 @@ from campaign.procedures import BY_KIND, DRIVES, PROCEDURES, families, procedure
 from campaign.simulator.disturbances import KIND_CODES, disturbance_signal
 
 KINDS = ("frequency_step", "frequency_ramp", "frequency_sweep", "sinus", "gate_ramp",
-         "load_step", "file")
+         "load_step", "file", "playback")
 
 
 def _examples(plan):
@@ -24,6 +24,9 @@ def _examples(plan):
     for target, (number, mode) in files.items():
         d = schema.SignalFile(kind="file", target=target, path="x.csv", value_column="v")
         tests.append(plan.test(number).model_copy(update={"disturbance": d, "mode": mode}))
+    for target in ("gate", "frequency"):
+        d = procedures.BY_KIND["playback"].schema(kind="playback", target=target)
+        tests.append(plan.test(1).model_copy(update={"disturbance": d}))
     return tests
 
 
@@ -56,15 +59,16 @@ def test_each_code_gives_its_kinds_waveform():
     for kind, (d, at_two_s) in cases.items():
         assert KIND_CODES[kind] == BY_KIND[kind].code
         assert disturbance_signal(d, np.array([-1.0, 2.0]), 0.0).tolist() == [0.0, at_two_s]
-    assert [KIND_CODES[k] for k in KINDS[:-1]] == [1, 2, 3, 4, 5, 6]
-    assert "file" not in KIND_CODES and BY_KIND["file"].pack is None
+    assert [KIND_CODES[k] for k in KINDS[:-2]] == [1, 2, 3, 4, 5, 6]
+    for k in ("file", "playback"):  # their samples come with the simulation
+        assert k not in KIND_CODES and BY_KIND[k].pack is None
 
 
 def test_what_each_drives_and_what_replays_it(example_plan):
     got = {}
     for test in _examples(example_plan):
         d = test.disturbance
-        key = d.kind if d.kind != "file" else f"file:{d.target}"
+        key = d.kind if d.kind not in ("file", "playback") else f"{d.kind}:{d.target}"
         p = procedure(d)
         got[key] = (p.drive(d).name, p.drive(d).injected, p.replayed_by(d))
     R = procedures.Replay
@@ -76,9 +80,11 @@ def test_what_each_drives_and_what_replays_it(example_plan):
         "gate_ramp": ("gate", "gate", R("gate", stroke=True)),
         "load_step": ("load", "Sim_pelec", R("Sim_pelec")),
         "file:frequency": ("frequency", "freq_dev", R("freq_dev")),
-        # a file on the gate is replayed from the recorded frequency, as it always was
-        "file:gate": ("gate", "gate", R("freq_dev")),
+        # a file on the gate is replayed from the recorded stroke, as a gate ramp is
+        "file:gate": ("gate", "gate", R("gate", stroke=True)),
         "file:load": ("load", "Sim_pelec", R("Sim_pelec")),
+        "playback:gate": ("gate", "gate", R("gate", stroke=True)),
+        "playback:frequency": ("frequency", "freq_dev", R("freq_dev")),
     }
     assert [DRIVES[k].kernel_mode for k in ("frequency", "gate", "load")] == [0, 1, 2]
 

@@ -57,3 +57,31 @@ def butterworth_lowpass(
     # odd extension over a few of the filter's time constants, so the ends do not ring
     padlen = min(x.size - 1, int(3 * fs_hz / cutoff_hz))
     return signal.sosfiltfilt(sos, x, padtype="odd", padlen=padlen)
+
+
+def trailing_mean(values, dt_s: float, window_s: float) -> np.ndarray:
+    """Each sample replaced by the signal's mean over the ``window_s`` before it: what a
+    recorder that writes window means (a 1 s mean every second) records of a signal.
+
+    .. math:: \\bar y(t) = \\frac{1}{W} \\int_{t-W}^{t} y(\\tau)\\,d\\tau
+
+    The signal is taken as linear between its samples ``dt_s`` apart [s] and at its first
+    value before them (the steady state a record starts from).
+
+    Raises
+    ------
+    ValueError
+        If ``dt_s`` or ``window_s`` is not positive.
+    """
+    if not (dt_s > 0 and window_s > 0):
+        raise ValueError(f"trailing_mean needs dt_s > 0 and window_s > 0 (got dt_s={dt_s:g}, "
+                         f"window_s={window_s:g})")
+    y = np.asarray(values, dtype=float)
+    if y.size < 2:
+        return y.copy()
+    t = np.arange(y.size) * dt_s
+    integral = np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * dt_s)])
+    back = t - window_s
+    # before the first sample the signal is its first value: the integral goes on linearly
+    earlier = np.where(back >= 0, np.interp(np.maximum(back, 0.0), t, integral), y[0] * back)
+    return (integral - earlier) / window_s

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RecordingError
+from ..model.hydraulics import G_M_S2
 from ..plan.schema import Channel, Plan, Test
 from ..procedures import drive
 from ..signals import NAMES, recorded_units
@@ -42,6 +43,9 @@ _ALIASES = {
     "deg": "deg", "rad": "rad", "bar": "bar", "kpa": "kPa", "ms": "ms", "min": "min",
 }
 _UNDECLARED = {"", "-", "--", "none", "n/a", "na", "?"}
+BAR_PA = 1e5
+WATER_KG_M3 = 1000.0
+"""A head recorded as a pressure [bar] is ``p x 1e5 / (1000 x 9.81)`` m of water."""
 DEPARTURE_K = 5.0
 """A disturbance is found where the injected signal departs by more than this many sigmas."""
 
@@ -77,6 +81,7 @@ def _converter(plan: Plan, signal: str, unit: str) -> Callable[[np.ndarray], np.
         "mm": lambda v: u.stroke_pu(v),
         "m": lambda v: v / u.rated_net_head_m,
         "m3/s": lambda v: v / u.rated_flow_m3s,
+        "bar": lambda v: v * BAR_PA / (WATER_KG_M3 * G_M_S2) / u.rated_net_head_m,
     }[unit]
 
 
@@ -85,8 +90,8 @@ def to_pu(plan: Plan, signal: str, unit: str, values: np.ndarray) -> np.ndarray:
 
     Power [MW] / ``rated_turbine_power_mw``; frequency deviation [Hz] /
     ``rated_frequency_hz`` ([mHz] / 1000 too); stroke [mm] by the 0 %/100 % calibration
-    (``Unit.stroke_pu``); head [m] / ``rated_net_head_m``; flow [m3/s] / ``rated_flow_m3s``;
-    [%] / 100.
+    (``Unit.stroke_pu``); head [m] / ``rated_net_head_m`` (a pressure [bar] as metres of
+    water first, ``p 1e5 / (1000 g)``); flow [m3/s] / ``rated_flow_m3s``; [%] / 100.
 
     Raises
     ------
@@ -123,6 +128,8 @@ class BenchTrace(Trace):
         SHA-256 of the file (of the ``.cfg`` then the ``.dat`` for a COMTRADE pair).
     disturbance_time_in_file_s : float
         Where the disturbance is on the file's own time [s].
+    recorded_rate_hz : float
+        The file's own sample rate (of its median step) [Hz], before the resampling.
     notes : list of str
         How the file was read, aligned and converted.
     """
@@ -130,6 +137,7 @@ class BenchTrace(Trace):
     source: Path
     sha256: str
     disturbance_time_in_file_s: float
+    recorded_rate_hz: float | None = None
 
 
 def _sha256(raw: RawRecording) -> str:
@@ -182,6 +190,18 @@ def _channel_values(path: Path, raw: RawRecording, plan: Plan, signal: str, ch: 
         notes.append(f"{signal}: {ch.name!r} in {file_unit} scaled by {ch.scale:g} "
                      f"(+{ch.offset:g}) to {ch.unit}")
     v = raw.channels[ch.name]
+    if ch.minus is not None:
+        try:
+            other = normalize_unit(raw.units.get(ch.minus))
+        except ValueError:
+            other = None
+        if other is not None and file_unit is not None and other != file_unit:
+            raise RecordingError(
+                f"{where}: minus {ch.minus!r} is in {other}, {ch.name!r} in {file_unit}; "
+                "expected two channels in the same unit"
+            )
+        v = v - raw.channels[ch.minus]
+        notes.append(f"{signal}: {ch.name!r} less {ch.minus!r}")
     bad = np.flatnonzero(~np.isfinite(v))
     if bad.size:
         raise RecordingError(
@@ -197,6 +217,31 @@ def _channel_values(path: Path, raw: RawRecording, plan: Plan, signal: str, ch: 
         )
         pu = pu - 1.0
     return pu
+
+
+CLIPPED_SIGNALS = ("freq_dev",)
+"""Signals whose transducer's narrow range a record may clip (a speed sensor of 370-380 rpm
+reads 370 at standstill): a note says where, within the test's window."""
+
+
+def _clipping_notes(aligned_s, values: dict, rec, duration_s: float) -> list[str]:
+    from ..analysis.operating import clipped_stretches
+
+    out = []
+    inside = (aligned_s >= 0) & (aligned_s <= duration_s)
+    for signal in CLIPPED_SIGNALS:
+        if signal not in values or inside.sum() < 10:
+            continue
+        t = aligned_s[inside]
+        # the limits are the whole file's: a window may hold only one of them
+        runs = [r for r in clipped_stretches(values[signal], min_samples=5)
+                if aligned_s[r.last_index] >= 0 and aligned_s[r.first_index] <= duration_s]
+        for r in runs:
+            a, b = max(aligned_s[r.first_index], t[0]), min(aligned_s[r.last_index], t[-1])
+            out.append(f"{signal}: {rec.channels[signal].name!r} sits at the limit "
+                       f"{r.level:.6g} pu of its range from {_fmt(a)} s to {_fmt(b)} s of the "
+                       "test (a clipped sensor: it measures nothing there)")
+    return out
 
 
 def _fmt(x: float) -> str:
@@ -245,11 +290,12 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
     if rec is None:
         raise RecordingError(f"test #{test.number} has no recording in the plan")
     path = Path(plan_dir) / rec.file
-    raw = read_recording(path, rec.format, rec.time_channel,
-                         [ch.name for ch in rec.channels.values()], rec.encoding)
+    names = [n for ch in rec.channels.values() for n in (ch.name, ch.minus) if n is not None]
+    raw = read_recording(path, rec.format, rec.time_channel, names, rec.encoding)
     notes = [f"read {path.name}: " + "; ".join(raw.notes)] if raw.notes else []
 
-    missing = [(s, ch.name) for s, ch in rec.channels.items() if ch.name not in raw.channels]
+    missing = [(s, name) for s, ch in rec.channels.items() for name in (ch.name, ch.minus)
+               if name is not None and name not in raw.channels]
     if missing:
         names = list(raw.channels)
         hints = []
@@ -270,7 +316,18 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
     # the disturbance instant on the file's time
     t = raw.time_s
     step = float(np.median(np.diff(t)))
-    if rec.disturbance_time_s is not None:
+    file_rate_hz = 1.0 / step
+    if not test.filter_cutoff_hz < file_rate_hz / 2:
+        raise RecordingError(
+            f"{path}: test #{test.number}'s filter_cutoff_hz {test.filter_cutoff_hz:g} Hz is not "
+            f"below the recording's own Nyquist frequency ({file_rate_hz:.6g} Hz -> fs/2 = "
+            f"{file_rate_hz / 2:.6g} Hz); expected a cut-off below {file_rate_hz / 2:.6g} Hz"
+        )
+    if rec.window_start_s is not None:
+        t_dist = float(rec.window_start_s) + test.start_s
+        notes.append(f"the test's window starts at {rec.window_start_s:.6g} s in the file, its "
+                     f"disturbance at {t_dist:.6g} s (declared)")
+    elif rec.disturbance_time_s is not None:
         t_dist = float(rec.disturbance_time_s)
         notes.append(f"disturbance at {t_dist:.6g} s in the file (declared)")
     elif raw.trigger_time_s is not None and t[0] + 0.5 * step < raw.trigger_time_s < t[-1]:
@@ -327,10 +384,14 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
             f"{path}: the recording lasts {_fmt(aligned[-1])} s after alignment, test "
             f"#{test.number} needs {test.duration_s:g} s"
         )
+    notes += _clipping_notes(aligned, values, rec, test.duration_s)
     rate = plan.simulation.sample_rate_hz
     grid = plan_grid(test.duration_s, rate)
     signals = {s: resample(aligned, v, grid) for s, v in values.items()}
     notes.append(f"resampled linearly from {1.0 / step:.6g} Hz onto {rate:g} Hz")
+    if rec.averaging_s is not None:
+        notes.append(f"each sample the mean over the {rec.averaging_s:g} s before it: the "
+                     "model is averaged so before it is compared")
     return BenchTrace(
         test_number=test.number,
         time_s=grid,
@@ -339,5 +400,6 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
         source=path,
         sha256=_sha256(raw),
         disturbance_time_in_file_s=t_dist,
+        recorded_rate_hz=file_rate_hz,
         notes=notes,
     )

@@ -29,7 +29,7 @@ from ..progress import Progress, no_progress
 from ..run_folder import VALIDATION, now_iso, open_run, partial_name, read_json
 from ..trace import write_columns_csv
 from ..validation.replay import replay
-from ..validation.tolerance import judge_signal, periodic
+from ..validation.tolerance import judge_signal, judging
 from . import bases, formats
 from .fit import fit_standard, validated_plan
 from .mapping import MAPPING, limitations
@@ -169,8 +169,7 @@ def export_run(run_dir: str | Path, model: str = "hygov", fmt: str = "all",
         tr = traces[n]
         by_sig, cols = {}, {"time_s": tr.time_s}
         for sig in fit.signals[n]:
-            kw = {"periodic_test": periodic(test), "filter_hz": tol.filter_hz,
-                  "transient_share": tol.transient_share}
+            kw = judging(validated, test, sig)
             j_std = judge_signal(tr.time_s, tr.signals[sig], sim.signals[sig], test.start_s,
                                  tol.tolerance_of(sig), **kw)
             j_val = judge_signal(tr.time_s, tr.signals[sig], targets[n].signals[sig],

@@ -1,7 +1,7 @@
 """The test procedures: one file per kind of disturbance, each declaring it once.
 
 Each file (:mod:`.frequency_step`, :mod:`.frequency_ramp`, :mod:`.frequency_sweep`,
-:mod:`.sinus`, :mod:`.gate_ramp`, :mod:`.load_step`, :mod:`.file`) declares a
+:mod:`.sinus`, :mod:`.gate_ramp`, :mod:`.load_step`, :mod:`.file`, :mod:`.playback`) declares a
 :class:`~.base.Procedure`: its section of the plan, what it drives, its waveform's kind code
 and parameters, the recorded signal that replays it, the analysis families that apply, whether
 the hypotheses read it as a step, and its words and figures. :mod:`.registry` lists them and

@@ -8,7 +8,7 @@ from typing import Literal
 from pydantic import Field
 
 from ..plan.schema.base import Name, RelativePath, _Model
-from .base import REPLAY_FREQUENCY, REPLAY_LOAD, Procedure
+from .base import REPLAY_FREQUENCY, REPLAY_LOAD, REPLAY_STROKE, Procedure
 
 
 class SignalFile(_Model):
@@ -28,10 +28,10 @@ def _drives(d) -> str:
 
 
 def _replay(d):
-    # A file driving the gate is replayed from the recorded frequency deviation, as every
-    # open-loop test but a gate ramp is, not from the recorded stroke as a gate ramp is: kept
-    # as the validation has always done it.
-    return REPLAY_LOAD if d.target == "load" else REPLAY_FREQUENCY
+    # what the file drives, as recorded: the island's load, the injected frequency, or the
+    # stroke itself (a gate set point is not recorded; the recorded stroke drives the water
+    # and the turbine, as a gate ramp's does)
+    return {"load": REPLAY_LOAD, "frequency": REPLAY_FREQUENCY, "gate": REPLAY_STROKE}[d.target]
 
 
 def _amplitude(d) -> str:

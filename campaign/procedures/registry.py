@@ -15,6 +15,7 @@ from . import (
     frequency_sweep,
     gate_ramp,
     load_step,
+    playback,
     sinus,
 )
 from .base import DRIVES, Drive, Procedure
@@ -27,6 +28,7 @@ PROCEDURES: tuple[Procedure, ...] = (
     gate_ramp.PROCEDURE,
     load_step.PROCEDURE,
     file.PROCEDURE,
+    playback.PROCEDURE,
 )
 """Every procedure, in the order the plan's reference and its messages list the kinds."""
 

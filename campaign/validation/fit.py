@@ -27,10 +27,10 @@ from ..plan.schema import Plan
 from ..procedures import procedure
 from .replay import replay
 
-COMPARED = ("pid_out", "gate", "TU_pelec", "head")
+COMPARED = ("pid_out", "gate", "TU_pelec", "head", "flow")
 """Signals compared in every test where they are recorded (the net head where a pressure
-transducer at the spiral case records it: the methodology's "net head values if available");
-in closed loop the simulated frequency too."""
+transducer at the spiral case records it: the methodology's "net head values if available";
+the flow where a flow meter does); in closed loop the simulated frequency too."""
 
 DECIMATE_HZ = 10.0
 
@@ -131,10 +131,11 @@ def at_step(plan: Plan, step_s: float) -> Plan:
 
 def signals_of(test, trace) -> list[str]:
     """The signals compared for a test: its recorded ones of :data:`COMPARED`, the island's
-    frequency in closed loop; a test replayed from its recorded stroke (a gate-control ramp)
-    compares the power only."""
+    frequency in closed loop; a test replayed from its recorded stroke (a gate-control ramp,
+    a gate's play-back) compares all but the stroke and the governor's output (the stroke is
+    the input; the governor is not in the loop)."""
     if procedure(test.disturbance).replayed_by(test.disturbance).stroke:
-        return [s for s in ("TU_pelec",) if s in trace.signals]
+        return [s for s in COMPARED if s in trace.signals and s not in ("gate", "pid_out")]
     sigs = [s for s in COMPARED if s in trace.signals]
     if test.mode == "closed_loop" and "freq_dev" in trace.signals:
         sigs.append("freq_dev")

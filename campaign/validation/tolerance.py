@@ -31,6 +31,7 @@ import numpy as np
 from ..analysis.filters import butterworth_lowpass
 from ..analysis.step import levels
 from ..procedures import procedure
+from ..signals import BY_NAME
 from .fit import signals_of
 
 
@@ -63,10 +64,32 @@ as small as its transducer's noise, so that a share of that change measures the 
 the spike's sampling, not the model."""
 
 
+RECORD_FLOOR_PU = 0.05
+"""In a record without a designed step (a play-back of operating data, a file), the least
+change its errors are a share of, unless the plan's tolerance gives its ``min_change``: 5 %
+of the signal's base (6.5 MW of a 130 MW unit), so that a signal that barely moves is judged
+in engineering units, not as a share of its noise."""
+
+
+def judging(plan, test, signal: str) -> dict:
+    """How a test's signal is judged (:func:`judge_signal`'s keywords): transient throughout
+    and on its range for a sinus, a sweep, a record without a step and the net head; with a
+    least change in engineering units for a record without a step."""
+    v = plan.validation
+    tol = v.tolerance_of(signal)
+    floor_pu = 0.0
+    if not procedure(test.disturbance).step_evidence:
+        floor_pu = (RECORD_FLOOR_PU if tol.min_change is None
+                    else tol.min_change / BY_NAME[signal].per_pu(plan.unit))
+    return dict(periodic_test=periodic(test) or signal in ON_RANGE, filter_hz=v.filter_hz,
+                transient_share=v.transient_share, floor_pu=floor_pu)
+
+
 def judge_signal(time_s, measured, simulated, start_s, tolerance, *, periodic_test=False,
-                 filter_hz=2.0, transient_share=1 / 3) -> SignalJudgement:
+                 filter_hz=2.0, transient_share=1 / 3, floor_pu=0.0) -> SignalJudgement:
     """The windowed errors of one signal against ``tolerance`` (a
-    :class:`~campaign.plan.schema.Tolerance`); see the module."""
+    :class:`~campaign.plan.schema.Tolerance`); see the module. ``floor_pu`` is the least
+    change the errors are a share of [pu] (a record without a step: :func:`judging`)."""
     t = np.asarray(time_s, dtype=float)
     ym = np.asarray(measured, dtype=float)
     ys = np.asarray(simulated, dtype=float)
@@ -79,7 +102,7 @@ def judge_signal(time_s, measured, simulated, start_s, tolerance, *, periodic_te
     span = float(np.ptp(ym[after])) if after.any() else 0.0
     scale = span if periodic_test else abs(lm.change)
     # a step whose final level returns near the initial (a pulse) is judged on its range
-    scale = max(scale, 0.25 * span, 1e-9)
+    scale = max(scale, 0.25 * span, floor_pu, 1e-9)
     rel = e / scale
     end = t[-1]
     split = end if periodic_test else start_s + transient_share * (end - start_s)
@@ -110,9 +133,7 @@ def judge(plan, traces: dict, sims: dict, tests=None) -> dict[int, dict[str, Sig
     for n in tests or sorted(traces):
         test, tr, sim = plan.test(n), traces[n], sims[n]
         out[n] = {sig: judge_signal(tr.time_s, tr.signals[sig], sim.signals[sig], test.start_s,
-                                    v.tolerance_of(sig),
-                                    periodic_test=periodic(test) or sig in ON_RANGE,
-                                    filter_hz=v.filter_hz, transient_share=v.transient_share)
+                                    v.tolerance_of(sig), **judging(plan, test, sig))
                   for sig in signals_of(test, tr)}
     return out
 
@@ -159,8 +180,7 @@ def effect(plan, traces: dict, sims_with: dict, sims_without: dict, tests=None) 
         for sig in signals_of(test, tr):
             tol = v.tolerance_of(sig)
             j = judge_signal(tr.time_s, sims_with[n].signals[sig], sims_without[n].signals[sig],
-                             test.start_s, tol, periodic_test=periodic(test) or sig in ON_RANGE,
-                             filter_hz=v.filter_hz, transient_share=v.transient_share)
+                             test.start_s, tol, **judging(plan, test, sig))
             for name, value, limit in (("transient_mae", j.transient_mae, tol.transient_mae),
                                        ("steady_me", j.steady_me, tol.steady_me),
                                        ("max_error", j.max_error, tol.max_error),

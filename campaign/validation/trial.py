@@ -139,7 +139,7 @@ def information_criterion(cost: float, n_eff: float, k: int) -> float:
     return n_eff * math.log(max(cost, 1e-300) / n_eff) + k * math.log(n_eff)
 
 
-def start_grid(h, plan) -> list[dict]:
+def start_grid(h, plan, ds=None) -> list[dict]:
     """The global search's starting points of hypothesis ``h``: its own start, then a grid
     over each parameter's physical range (geometric when the range spans a decade or more
     above zero, or the two decades below its top when it starts at zero),
@@ -158,6 +158,10 @@ def start_grid(h, plan) -> list[dict]:
             axes.append(p.lower + (p.upper - p.lower) * u)
     names = [p.name for p in h.parameters]
     grid = [h.start(plan)]
+    if ds is not None and h.seeds is not None:  # the recordings' own starting points
+        for seed in h.seeds(plan, ds.traces, ds.tests):
+            grid.append({p.name: float(np.clip(seed.get(p.name, grid[0][p.name]), p.lower,
+                                               p.upper)) for p in h.parameters})
     grid += [dict(zip(names, map(float, point), strict=True)) for point in itertools.product(*axes)]
     return grid
 
@@ -237,7 +241,7 @@ def try_hypothesis(ds, plan, fast_plan, selected, h, by_name, rnd, current_res, 
 
     # 1. global search over the hypothesis' own range, the causes held at their values
     best_start, best_cost = None, math.inf
-    for point in start_grid(h, current_fast):
+    for point in start_grid(h, current_fast, ds):
         values = {**fixed, **{f"{h.name}.{k}": v for k, v in point.items()}}
         try:
             res = _safe_residuals(ds, build_fast(values))

@@ -321,14 +321,14 @@ BAD_PLANS = [
         "tests[0].disturbance.kind",
         (r"kind: frequency_jump", 0),
         r"unknown disturbance kind 'frequency_jump'; expected kind: one of frequency_step, "
-        r"frequency_ramp, frequency_sweep, sinus, gate_ramp, load_step, file$",
+        r"frequency_ramp, frequency_sweep, sinus, gate_ramp, load_step, file, playback$",
     ),
     BadPlan(
         "disturbance_without_kind",
         replace("{kind: frequency_step, amplitude_pu: -0.005}", "{amplitude_pu: -0.005}"),
         "tests[0].disturbance.kind",
         (r"disturbance: \{amplitude_pu: -0.005\}", 0),
-        r"missing key; expected kind: one of frequency_step, .*, file$",
+        r"missing key; expected kind: one of frequency_step, .*, file, playback$",
     ),
     BadPlan(
         "pss_test_without_pss_section",

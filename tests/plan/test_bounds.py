@@ -63,7 +63,7 @@ def rich_plan(table: bool = False) -> dict:
     data["validation"] = {
         "tolerance": {"transient_mae": 0.1, "steady_me": 0.05, "max_error": 0.25,
                       "initial_pu": 0.03},
-        "signals": {"TU_pelec": {"transient_mae": 0.15}}, "filter_hz": 2.0,
+        "signals": {"TU_pelec": {"transient_mae": 0.15, "min_change": 5.0}}, "filter_hz": 2.0,
         "transient_share": 0.3, "search_step_s": 0.005}
     data["unit"]["power_head_exponent"] = 1.2
     if table:
@@ -73,6 +73,7 @@ def rich_plan(table: bool = False) -> dict:
     for t in data["tests"]:
         t["duration_s"] = t.get("start_s", 10) + 20
     t1, t2, t3, t4 = (data["tests"][i] for i in range(4))
+    t2["recording"].update(window_start_s=0.0, averaging_s=0.01)  # an event of a long file
     t1["panel"] = {"delta_p0_mw": 1.0, "delta_f0_pu": 0.001}
     t1["anticipated"][0]["min"] = -1.0
     t1.update(filter_order=5, filter_cutoff_hz=0.5, setup_min=15)

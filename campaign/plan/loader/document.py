@@ -214,12 +214,19 @@ def _line_map(node, path=(), out=None, problems=None, ancestors=()) -> dict[tupl
     ancestors = ancestors + (id(node),)
     if isinstance(node, yaml.MappingNode):
         seen: dict[str, int] = {}
+        merged: set[str] = set()  # keys a merge (<<: *anchor) brought, which a key may override
         for key, value in node.value:
             if key.tag == "tag:yaml.org,2002:merge" or not isinstance(key, yaml.ScalarNode):
                 continue
             sub = path + (key.value,)
             line = key.start_mark.line + 1
-            if key.value in seen:
+            # the loader flattens a merge into the mapping: its keys lie outside the mapping
+            if not node.start_mark.index <= key.start_mark.index < node.end_mark.index:
+                merged.add(key.value)
+            elif key.value in merged:
+                merged.discard(key.value)
+                seen[key.value] = line
+            if key.value in seen and seen[key.value] != line:
                 problems.append(
                     (sub, line, f"duplicate key (first given at line {seen[key.value]}); "
                      "expected each key once")

@@ -59,7 +59,7 @@ _CREST_PU = {"gt": 0, "le": 0.2}
 _RECORD_S = {"gt": 0, "le": MAX_RECORD_S}
 _SIGNAL_HZ = {"gt": 0, "le": 1000}
 _HEAD_M = {"ge": 1, "le": 2000}
-_POWER_MW = {"gt": 0, "le": 1500}
+_POWER_MW = {"ge": 0, "le": 1500}
 _FIGURE = {"ge": -1e6, "le": 1e6}  # a metric's value, in its unit (pu, s, Hz, %, deg)
 
 

@@ -8,7 +8,7 @@ from pydantic import Field, field_validator, model_validator
 
 from .base import SIGNALS, Name, _Model
 
-ChannelUnit = Literal["pu", "MW", "Hz", "mHz", "mm", "%", "m", "m3/s", "kV", "V", "s"]
+ChannelUnit = Literal["pu", "MW", "Hz", "mHz", "mm", "%", "m", "m3/s", "bar", "kV", "V", "s"]
 
 
 class Channel(_Model):
@@ -21,6 +21,11 @@ class Channel(_Model):
     )
     offset: float = Field(
         0.0, ge=-1e9, le=1e9, description="Added after scaling, before the unit conversion."
+    )
+    minus: Name | None = Field(
+        None, description="A second channel of the recording, in the same unit, subtracted "
+        "from this one before the scaling (the net head as the spiral-case pressure less the "
+        "draft-tube pressure, both in bar)."
     )
 
     @model_validator(mode="after")
@@ -54,6 +59,26 @@ class Recording(_Model):
     disturbance_time_s: float | None = Field(
         None, description="Time of the disturbance in the file [s]; found from the signal if absent."
     )
+    window_start_s: float | None = Field(
+        None, ge=-1e9, le=1e9, description="Where the test's record starts on the file's own "
+        "time [s]: the test is the window from there for its duration_s, its disturbance "
+        "start_s into it (an event of a long operating record; several tests may name "
+        "windows of one file). Instead of disturbance_time_s."
+    )
+    averaging_s: float | None = Field(
+        None, gt=0, le=3600, description="Each recorded sample is the mean over this interval "
+        "before its time stamp [s] (a recorder that writes 1 s means): the model's signals are "
+        "averaged the same way before they are compared with it."
+    )
+
+    @model_validator(mode="after")
+    def _window(self) -> Recording:
+        if self.window_start_s is not None and self.disturbance_time_s is not None:
+            raise ValueError(
+                "window_start_s: given with disturbance_time_s; expected one of them (the "
+                "window's start puts the disturbance at window_start_s + start_s)"
+            )
+        return self
 
     @field_validator("encoding")
     @classmethod

@@ -172,13 +172,19 @@ class Test(_Model):
                 f"disturbance.kind: {kind!r} is an open-loop disturbance but the test's mode is "
                 f"closed_loop; expected mode open_loop, or one of {', '.join(sorted(CLOSED_LOOP_KINDS))}"
             )
-        if kind == "file":  # the mode of what it drives
+        if BY_KIND[kind].mode is None:  # a file's, a play-back's: the mode of what it drives
             want = BY_KIND[kind].drive(self.disturbance).mode
             if self.mode != want:
                 raise ValueError(
-                    f"disturbance.target: a file signal driving {self.disturbance.target} needs "
-                    f"mode {want} (the test's mode is {self.mode}); expected mode {want}"
+                    f"disturbance.target: a {BY_KIND[kind].words} driving "
+                    f"{self.disturbance.target} needs mode {want} (the test's mode is "
+                    f"{self.mode}); expected mode {want}"
                 )
+        if kind == "playback" and self.recording is None:
+            raise ValueError(
+                "recording: missing; a play-back is driven by the test's recording (expected "
+                "a recording with the channel of its target)"
+            )
         if self.pss and self.mode != "closed_loop":
             raise ValueError(
                 "pss: the PSS emulation needs mode closed_loop (the test's mode is open_loop); "

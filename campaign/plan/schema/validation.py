@@ -39,6 +39,12 @@ class Tolerance(_Model):
         0.03, gt=0, le=1,
         description="Difference of the levels before the disturbance (the stroke for the "
         "power, the PID output) [pu of the signal's base].")
+    min_change: float | None = Field(
+        None, gt=0, le=1e6,
+        description="In a record without a designed step (a play-back, a file), the least "
+        "change the errors are a share of, in the signal's engineering unit (MW, m, % "
+        "stroke, m3/s, Hz): a signal that barely moves is judged in engineering units; 5 % "
+        "of the signal's base if absent.")
 
 
 class Validation(_Model):

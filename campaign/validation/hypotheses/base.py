@@ -88,6 +88,12 @@ class Hypothesis:
     cent there, so the diagnosis names it only when the plan's model is beyond its
     tolerance."""
 
+    seeds: Callable | None = None
+    """``seeds(plan, traces, tests) -> list of dict``: starting points of the global search
+    read from the recordings (a mass oscillation's period), besides the grid over the
+    ranges; for a cause whose misfit has a minimum at each of many values (a period slipping
+    by whole cycles over a long record) that a coarse grid steps over."""
+
     def start(self, plan) -> dict:
         return {p.name: float(np.clip(p.start(plan), p.lower, p.upper)) for p in self.parameters}
 

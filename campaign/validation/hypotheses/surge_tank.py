@@ -2,20 +2,70 @@
 
 from __future__ import annotations
 
-from ...model.extensions.surge_tank import SurgeTank, tunnel_length_m
+import math
+
+import numpy as np
+
+from ...model.extensions.surge_tank import (
+    SurgeTank,
+    tunnel_length_m,
+    tunnel_water_starting_time_s,
+)
+from ...model.hydraulics import tank_filling_time_s
 from .base import Hypothesis, Parameter, with_extension
 
 
 def _tunnel_start(plan):
-    return 10.0
+    tank = plan.extensions.surge_tank
+    return 10.0 if tank is None else tunnel_water_starting_time_s(tank, plan.unit)
 
 
 def _tank_start(plan):
-    return 300.0
+    tank = plan.extensions.surge_tank
+    if tank is None:
+        return 300.0
+    return tank_filling_time_s(tank.tank_area_m2, plan.unit.rated_net_head_m,
+                               plan.unit.rated_flow_m3s)
 
 
 def _share_start(plan):
-    return 0.5
+    tank, loss = plan.extensions.surge_tank, plan.unit.head_loss_at_rated_flow_m
+    return 0.5 if tank is None or loss <= 0 else tank.tunnel_head_loss_m / loss
+
+
+def seeds(plan, traces, tests):
+    """The recorded net head's slow oscillation: its period, with the start's tunnel or
+    its tank, each at the other that gives that period."""
+    from ...analysis.operating import free_oscillation
+
+    start = {"tunnel_water_starting_time_s": _tunnel_start(plan),
+             "tank_filling_time_s": _tank_start(plan)}
+    out = []
+    for n in tests:
+        tr = traces[n]
+        if "head" not in tr.signals or "gate" not in tr.signals:
+            continue
+        # the free oscillation: after the stroke's last movement, on about 1 s samples
+        step = max(1, int(round(1.0 / (float(tr.time_s[1]) - float(tr.time_s[0])))))
+        t = np.asarray(tr.time_s)[::step]
+        g = np.asarray(tr.signals["gate"])[::step]
+        moved = np.nonzero(np.abs(g - g[-1]) > 0.01)[0]
+        still = t[moved[-1]] if moved.size else t[0]
+        head = np.asarray(tr.signals["head"])[::step]
+        osc = None
+        for settle_s in (30.0, 60.0):  # past the closing's water hammer
+            free = t >= still + settle_s
+            try:  # the mass oscillation beside the tail water's slower ones
+                osc = free_oscillation(t[free], head[free], n_modes=3)
+                break
+            except ValueError:  # no oscillation stands out, or too short a stretch
+                continue
+        if osc is None:
+            continue
+        w2 = (osc.modes[0].period_s / (2 * math.pi)) ** 2
+        out.append({**start, "tank_filling_time_s": w2 / start["tunnel_water_starting_time_s"]})
+        out.append({**start, "tunnel_water_starting_time_s": w2 / start["tank_filling_time_s"]})
+    return out
 
 
 def apply(plan, v):
@@ -61,4 +111,5 @@ HYPOTHESIS = Hypothesis(
     "a slow oscillation of power after a step (tens of seconds to minutes)",
     "long load or frequency steps (several minutes)",
     plausible=plausible,
+    seeds=seeds,
 )
