@@ -54,7 +54,8 @@ from .records import (
 from .replay import replay
 from .tolerance import FIGURE_WORDS
 
-OVERLAY_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pmec", "Sim_pelec")
+OVERLAY_SIGNALS = ("freq_dev", "pid_out", "gate", "TU_pelec", "Sim_pmec", "Sim_pelec", "head",
+                   "flow")
 """The signals of a validation overlay (``validation/<N>.csv``) that the test recorded: the
 report's validation figures and its closed loop figures (Figures 18-20) draw them."""
 

@@ -30,8 +30,10 @@ from .test_figures import (
 
 VALIDATION_SIGNALS = (("freq_dev", "frequency deviation"),
                       ("gate", "gate servomotor stroke"),
-                      ("TU_pelec", "electric power TU_pelec"))
-"""The signals of a validated test's overlays: (bench name, words)."""
+                      ("TU_pelec", "electric power TU_pelec"),
+                      ("head", "net head"),
+                      ("flow", "turbine flow"))
+"""The signals of a validated test's overlays, where recorded: (bench name, words)."""
 MODELS = (("plan", "Plan's model"), ("extended", "Extended model"),
           ("classical", "Classical model"))
 """The models of an overlay: (the overlay's column key, label)."""
