@@ -220,11 +220,16 @@ def _channel_values(path: Path, raw: RawRecording, plan: Plan, signal: str, ch: 
 
 
 CLIPPED_SIGNALS = ("freq_dev",)
-"""Signals whose transducer's narrow range a record may clip (a speed sensor of 370-380 rpm
-reads 370 at standstill): a note says where, within the test's window."""
+"""Signals whose transducer's narrow range an operating record may clip (a speed sensor of
+370-380 rpm reads 370 at standstill): a note says where, within a play-back's window."""
 
 
-def _clipping_notes(aligned_s, values: dict, rec, duration_s: float) -> list[str]:
+CLIPPED_MIN_S = 10.0
+"""A signal at its limit this long [s] is clipped, not passing through its extreme."""
+
+
+def _clipping_notes(aligned_s, values: dict, rec, duration_s: float,
+                    rate_hz: float) -> list[str]:
     from ..analysis.operating import clipped_stretches
 
     out = []
@@ -234,7 +239,8 @@ def _clipping_notes(aligned_s, values: dict, rec, duration_s: float) -> list[str
             continue
         t = aligned_s[inside]
         # the limits are the whole file's: a window may hold only one of them
-        runs = [r for r in clipped_stretches(values[signal], min_samples=5)
+        runs = [r for r in clipped_stretches(
+                    values[signal], min_samples=max(5, int(CLIPPED_MIN_S * rate_hz)))
                 if aligned_s[r.last_index] >= 0 and aligned_s[r.first_index] <= duration_s]
         for r in runs:
             a, b = max(aligned_s[r.first_index], t[0]), min(aligned_s[r.last_index], t[-1])
@@ -384,7 +390,8 @@ def load_bench_test(plan: Plan, test: Test, plan_dir) -> BenchTrace:
             f"{path}: the recording lasts {_fmt(aligned[-1])} s after alignment, test "
             f"#{test.number} needs {test.duration_s:g} s"
         )
-    notes += _clipping_notes(aligned, values, rec, test.duration_s)
+    if test.disturbance.kind == "playback":  # a designed test's levels are flat by design
+        notes += _clipping_notes(aligned, values, rec, test.duration_s, file_rate_hz)
     rate = plan.simulation.sample_rate_hz
     grid = plan_grid(test.duration_s, rate)
     signals = {s: resample(aligned, v, grid) for s, v in values.items()}

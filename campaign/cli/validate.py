@@ -77,6 +77,21 @@ def render_validation(result: dict, out: Console) -> None:
         _print(out, "Tolerance: ", line)
         _bullets(out, Text("remainder:", style="yellow"),
                  [f"Test #{r.test} {r.signal}: {'; '.join(r.failed)}" for r in v.remainder[:6]])
+    if v.identified:
+        def num(x, unit):
+            return "-" if x is None or x != x else f"{x:.4g}"
+
+        ids = v.identified
+        out.print(fit_table("What the records identify (measured alike on the models)", [[
+            Col("figure", [f"{x.words} [{x.unit}]" for x in ids], wrap=True),
+            Col("measured", [num(x.value, x.unit) + ("" if x.std is None or x.std != x.std
+                                                     else f" ± {x.std:.2g}") for x in ids],
+                justify="right"),
+            Col("plan's model", [num(x.plan, x.unit) for x in ids], justify="right"),
+            Col("extended", [num(x.extended, x.unit) for x in ids], justify="right"),
+        ]], out.width))
+        _bullets(out, Text("not identified:", style="yellow"),
+                 [f"{x.words}: {x.note}" for x in ids if x.note])
     ranking = v.ranking
     if not ranking:
         _print(out, "Hypotheses tried: none (the plan's model is within the noise)"

@@ -185,6 +185,22 @@ class ModelFigures(Record):
     baseline: Figures = Figures()
 
 
+class IdentifiedRecord(Record):
+    """A figure the records identify (:class:`~campaign.validation.operating.Identified`):
+    measured (``value`` +/- ``std``), on the plan's and the extended model's replays, its
+    unit, what it was computed on, and why it is not identified (``note``)."""
+
+    name: str
+    words: str = ""
+    unit: str = ""
+    value: Number = None
+    std: Number = None
+    plan: Number = None
+    extended: Number = None
+    basis: str = ""
+    note: str = ""
+
+
 class Validation(Record):
     """``validation.json``: the run validated and when, the tests used, the verdict
     (``extended``, ``adequate`` or ``unexplained``), the causes, the NRMSE of the changes by
@@ -222,6 +238,9 @@ class Validation(Record):
     calibration: Calibration | None = None
     comparison: dict[int, ModelComparisons] = {}
     figures: dict[int, ModelFigures] = {}
+    identified: list[IdentifiedRecord] = []
+    """What the operating records identify, measured alike on the records and the models
+    (:mod:`campaign.validation.operating`)."""
     replaced: str | None = None
     stale_reports: list[str] = []
     extended_plan: str | None = None

@@ -8,6 +8,7 @@ The one entry point is :func:`validate_run`; it writes ``RUN_DIR/validation.json
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import shutil
 from pathlib import Path
@@ -37,11 +38,13 @@ from . import hypotheses as hyp
 from .compare import compare_signal
 from .diagnose import Diagnosis, diagnose
 from .fit import Dataset, fit_parameters, signals_of
+from .operating import identify
 from .records import (
     Calibration,
     Cause,
     ChangeNrmse,
     Cost,
+    IdentifiedRecord,
     Judgement,
     Judgements,
     Misfit,
@@ -158,6 +161,7 @@ def validate_run(
     if write_plan is not None and Path(write_plan).exists():
         raise ValidationError(f"--write-plan {write_plan}: exists already; not overwritten")
     numbers = sorted(traces)
+    _check_filter(plan, run, numbers)
 
     diag: Diagnosis = diagnose(plan, traces, numbers, library=library, progress=progress,
                                workers=workers)
@@ -195,6 +199,8 @@ def validate_run(
             measured=analyse_test(plan, test, traces[n].time_s, traces[n].signals).figures,
             baseline=analyse_test(plan, test, base_sims[n].time_s, base_sims[n].signals).figures)
     progress("Comparison", len(numbers), len(numbers))
+    identified = [IdentifiedRecord(**dataclasses.asdict(x)) for x in identify(
+        plan, traces, {"plan": base_sims, "extended": ext_sims}, numbers)]
     validation = Validation(
         run=str(run_dir),
         created=now_iso(),
@@ -229,6 +235,7 @@ def validate_run(
         calibration=Calibration(**calibration),
         comparison=comparison,
         figures=figures,
+        identified=identified,
     )
     result = to_json(validation)
     progress("Writing", 0, None, str(run_dir / "validation.json"))
@@ -237,6 +244,19 @@ def validate_run(
         write_extended_plan(run_dir / "plan.yaml", diag.plan, write_plan)
         result["extended_plan"] = str(write_plan)
     return result
+
+
+def _check_filter(plan: Plan, run, numbers) -> None:
+    """The errors' low-pass must lie below every recording's own Nyquist frequency (a 2 Hz
+    filter on 1 Hz data filters nothing the recorder kept)."""
+    cutoff = plan.validation.filter_hz
+    for n in numbers:
+        rate = (run.entry(n) or {}).get("recorded_rate_hz")
+        if rate and not cutoff < rate / 2:
+            raise ValidationError(
+                f"{run.folder / 'plan.yaml'}: validation.filter_hz {cutoff:g} Hz is not below "
+                f"the Nyquist frequency of test #{n}'s recording ({rate:.6g} Hz -> fs/2 = "
+                f"{rate / 2:.6g} Hz); expected filter_hz < {rate / 2:.6g} Hz")
 
 
 def _judgement(j) -> Judgement:

@@ -101,6 +101,11 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
            "filter_hz": fmt(v.tolerance.get("filter_hz")),
            "own": sorted(v.tolerance.get("signals", {}))},
         "calibration": calibration,
+        "identified": [(f"{x.words} [{x.unit}]",
+                        fmt(x.value) + (f" ± {x.std:.2g}" if x.std == x.std and x.std else ""),
+                        fmt(x.plan), fmt(x.extended),
+                        x.basis + (f". {x.note[0].upper()}{x.note[1:]}" if x.note else ""))
+                       for x in v.identified],
         "criteria": criteria(),
         "misfit": [(f"#{r.test}", SIGNAL_TEXT.get(r.signal, r.signal),
                     fmt_fixed(r.noise_ratio, 1), _pct(r.tolerance_share),
