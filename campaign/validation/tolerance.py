@@ -78,7 +78,7 @@ def judging(plan, test, signal: str) -> dict:
     v = plan.validation
     tol = v.tolerance_of(signal)
     floor_pu = 0.0
-    if not procedure(test.disturbance).step_evidence:
+    if procedure(test.disturbance).code is None:  # a record's or a file's own shape
         floor_pu = (RECORD_FLOOR_PU if tol.min_change is None
                     else tol.min_change / BY_NAME[signal].per_pu(plan.unit))
     return dict(periodic_test=periodic(test) or signal in ON_RANGE, filter_hz=v.filter_hz,

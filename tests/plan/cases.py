@@ -667,6 +667,15 @@ BAD_PLANS = [
         r"plan's folder or below it",
     ),
     BadPlan(
+        "playback_without_recording",
+        replace("{kind: gate_ramp, rate_pu_per_s: 0.01, ramp_duration_s: 5}",
+                "{kind: playback, target: gate}"),
+        "tests[11].recording",
+        (r"- number: 12$", 0),
+        r"missing; a play-back is driven by the test's recording \(expected a recording that "
+        r"maps gate\)$",
+    ),
+    BadPlan(
         "absolute_disturbance_file",
         replace("{kind: gate_ramp, rate_pu_per_s: 0.01, ramp_duration_s: 5}",
                 "{kind: file, target: gate, path: /etc/passwd, value_column: v}"),

@@ -69,6 +69,13 @@ ADDED_TESTS = (
      "start_s": 10, "duration_s": 40},
     # several minutes with the gate held (the surge tank, the tailwater level)
     _step(26, "Long negative frequency step -0.005 pu, gate feedback", -0.005, "gate", 310),
+    # a slow loading ramp with the net head and the flow recorded (the head loss)
+    {"number": 27, "title": "Slow opening gate-control ramp 0.01 pu/s, head and flow recorded",
+     "mode": "open_loop", "operating_point": {"power_mw": 40.0},
+     "disturbance": {"kind": "gate_ramp", "rate_pu_per_s": 0.01, "ramp_duration_s": 40},
+     "start_s": 10, "duration_s": 90,
+     "channels": {"head": {"name": "Net_head", "unit": "m"},
+                  "flow": {"name": "Flow", "unit": "m3/s"}}},
 )
 """Tests added to the copy for the effects that Tests #1-#4 show too faintly."""
 
@@ -88,8 +95,9 @@ def bench_plan_file(folder: Path, step_s: float = STEP_S, sections: dict | None 
     open_loop_channels = tests[1]["recording"]["channels"]
     for added in ADDED_TESTS:
         t = copy.deepcopy(added)
+        more = t.pop("channels", {})
         t["recording"] = {"file": f"bench/test{t['number']}.csv", "time_channel": "Time",
-                          "channels": copy.deepcopy(open_loop_channels)}
+                          "channels": {**copy.deepcopy(open_loop_channels), **more}}
         tests[t["number"]] = t
     data["tests"] = list(tests.values())
     folder.mkdir(parents=True, exist_ok=True)

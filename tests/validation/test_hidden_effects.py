@@ -60,7 +60,7 @@ model's and the control campaign's."""
 
 ALL_TESTS = BASE_TESTS + tuple(t["number"] for t in ADDED_TESTS)
 
-UNIT_SUFFIX = re.compile(r"_(s|pu|pu_per_s|m_per_m3s|gain|share|exponent)$")
+UNIT_SUFFIX = re.compile(r"_(s|m|pu|pu_per_s|m_per_m3s|gain|share|exponent)$")
 """The unit in a parameter's name; ``_gain`` is a ratio to the plan's value, ``_share`` a
 fraction in [0, 1] and ``_exponent`` a power (both dimensionless)."""
 
@@ -122,6 +122,10 @@ CASES = (
            "period fix both to about 15 %, and the period to 5 %; the oscillation's decay the "
            "tunnel's share of the head loss",
            extra={"period_rel": 0.05}),
+    Hidden("head_loss", {"head_loss_at_rated_flow_m": 4.0}, (27,),
+           {"head_loss_at_rated_flow_m": ("rel", 0.10)},
+           "twice the plan's 2 m: the slow ramp's 0.4 pu of flow lowers the net head by 0.8 m "
+           "more than the model's (1.3 % of the head), twenty times its transducer's noise"),
     Hidden("tailwater_rise", {"rise_m_per_m3s": 0.01, "lag_s": 20.0}, (26,),
            {"rise_m_per_m3s": ("rel", 0.25), "lag_s": ("rel", 0.5)},
            "0.17 m on 58 m for the 0.1 pu flow change of the steps: a 0.4 % change of power "

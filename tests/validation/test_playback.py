@@ -140,3 +140,30 @@ def test_a_head_loss_the_nameplate_does_not_state_is_named(tmp_path):
     assert names == ["head_loss"], (v.verdict, names)
     got = v.causes[0].parameters["head_loss_at_rated_flow_m"]
     assert got == pytest.approx(6.0, abs=0.6)
+
+
+def test_a_filter_above_the_recordings_nyquist_frequency_is_refused(tmp_path):
+    from campaign.validation.validate import ValidationError
+
+    p = plant_with(MODEL_HEAD_LAW)
+    _long_record(p, tmp_path / "hour.csv")
+    plan_path = _plan(p, tmp_path)
+    text = plan_path.read_text()
+    plan_path.write_text(text.replace("tests:", "validation:\n  filter_hz: 6.0\ntests:", 1))
+    run_plan(plan_path, out=tmp_path / "run", source="bench")
+    with pytest.raises(ValidationError, match=r"validation.filter_hz 6 Hz is not below the "
+                       r"Nyquist frequency of test #1's recording \(10 Hz -> fs/2 = 5 Hz\)"):
+        validate_run(tmp_path / "run")
+
+
+def test_a_playback_whose_target_is_not_recorded_is_refused(tmp_path):
+    from campaign.errors import PlanError
+    from campaign.plan import load_plan
+
+    plan_path = _plan(plant_with(MODEL_HEAD_LAW), tmp_path)
+    data = yaml.safe_load(plan_path.read_text())
+    del data["tests"][0]["recording"]["channels"]["gate"]
+    plan_path.write_text(yaml.safe_dump(data, sort_keys=False))
+    with pytest.raises(PlanError, match=r"tests\[0\]\.recording\.channels: gate is not "
+                       r"mapped; a play-back of the gate is driven by the recorded gate"):
+        load_plan(plan_path)

@@ -117,3 +117,18 @@ def test_the_clipped_speed_and_the_records_rate_are_said():
     clipped = [note for note in stop.notes if "clipped" in note]
     assert len(clipped) == 1 and "freq_dev" in clipped[0], stop.notes
     assert not [note for note in tr.notes if "clipped" in note]
+
+
+def test_the_records_identify_the_period_the_published_model_misses(validated, hour):
+    by_name = {x.name: x for x in validated.identified}
+    period = by_name["free_oscillation_period_s"]
+    t = hour.time_s.to_numpy(dtype=float)
+    after = t >= 2700.0
+    measured = free_oscillation(t[after], hour.net_head_m.to_numpy()[after], n_modes=3)
+    assert period.value == pytest.approx(measured.modes[0].period_s, abs=1.0)
+    assert period.std < 1.0
+    # the same function on the plan's replay gives the published tank's own period
+    assert period.plan == pytest.approx(PUBLISHED_PERIOD_S, rel=0.01)
+    # the ramp's flow: the record's full-gate flow is above the guessed characteristic's
+    flows = [x for x in validated.identified if x.name == "ramp_flow_at_largest_stroke_m3s"]
+    assert flows and all(x.value > x.plan for x in flows)

@@ -21,10 +21,11 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "plans" / "example.yaml"
 
 
 class _Trace:
-    def __init__(self, sim, seed):
+    def __init__(self, sim, seed, drop=()):
         rng = np.random.default_rng(seed)
         self.time_s = sim.time_s
-        self.signals = {k: v + 2e-5 * rng.standard_normal(v.size) for k, v in sim.signals.items()}
+        self.signals = {k: v + 2e-5 * rng.standard_normal(v.size) for k, v in sim.signals.items()
+                        if k not in drop}
 
 
 def _with(plan, section, **changes):
@@ -90,7 +91,8 @@ def test_grid_connection_is_fitted_from_the_sweeps_resonance(short_sweep):
     h = BY_NAME["grid_connection"]
     truth = h.apply(short_sweep, {"grid_reactance_pu": 0.45, "grid_damping_pu": 20.0})
     assert (truth.grid.reactance_pu, truth.grid.damping_pu) == (0.45, 20.0)
-    traces = {2: _Trace(simulate(truth, 2), 4)}
+    # the example's bench records no flow (compared wherever it is recorded)
+    traces = {2: _Trace(simulate(truth, 2), 4, drop=("flow",))}
     d = diagnose(short_sweep, traces, [2], library=(h,), workers=1, max_causes=1)
     assert list(d.causes) == ["grid_connection"]
     fitted = d.causes["grid_connection"]

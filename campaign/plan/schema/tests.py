@@ -180,11 +180,19 @@ class Test(_Model):
                     f"{self.disturbance.target} needs mode {want} (the test's mode is "
                     f"{self.mode}); expected mode {want}"
                 )
-        if kind == "playback" and self.recording is None:
-            raise ValueError(
-                "recording: missing; a play-back is driven by the test's recording (expected "
-                "a recording with the channel of its target)"
-            )
+        if kind == "playback":
+            signal = BY_KIND[kind].replayed_by(self.disturbance).signal
+            if self.recording is None:
+                raise ValueError(
+                    "recording: missing; a play-back is driven by the test's recording "
+                    f"(expected a recording that maps {signal})"
+                )
+            if signal not in self.recording.channels:
+                raise ValueError(
+                    f"recording.channels: {signal} is not mapped; a play-back of the "
+                    f"{self.disturbance.target} is driven by the recorded {signal} (expected "
+                    f"{signal} among the channels, with {', '.join(self.recording.channels)})"
+                )
         if self.pss and self.mode != "closed_loop":
             raise ValueError(
                 "pss: the PSS emulation needs mode closed_loop (the test's mode is open_loop); "
