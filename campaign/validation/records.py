@@ -143,6 +143,9 @@ class Calibration(Record):
     fitted: dict[str, Number] = {}
     uncertainty: dict[str, Number] = {}
     warnings: list[str] = []
+    guesses: dict[str, str | None] = {}
+    """The plan's guesses (``section.key``) -> the calibrated parameter that fits each, or
+    None where the validation fits no such value."""
 
 
 class WindowErrorsRecord(Record):

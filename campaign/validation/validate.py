@@ -92,11 +92,14 @@ def calibrate(plan: Plan, traces: dict, tests=None) -> dict:
     fit = fit_parameters(ds, lambda v: hyp.set_plan_values(plan, v), names,
                          [p.lower for p in params], [p.upper for p in params], start,
                          max_iterations=6, identified_by={p.name: p.identified_by for p in params})
+    paths = {".".join(p.path): p.name for p in params if p.path}
+    paths.update({"grid.reactance_pu": "grid_reactance_pu", "grid.damping_pu": "grid_damping_pu"})
     return {
         "plan": dict(zip(names, start, strict=True)),
         "fitted": fit.values,
         "uncertainty": fit.uncertainty,
         "warnings": fit.warnings,
+        "guesses": {g: paths.get(g) if paths.get(g) in names else None for g in plan.guesses},
     }
 
 

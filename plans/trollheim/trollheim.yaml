@@ -76,11 +76,29 @@ extensions:
     tunnel_length_m: 4496.5       # 81.5 m + 395 m + 4020 m of 6.3 m diameter
     tunnel_area_m2: 31.17
     tank_area_m2: 9.079
-    tunnel_head_loss_m: 11.3      # (guess) half the loss in the tunnel
+    tunnel_head_loss_m: 11.3      # (guess) half the loss in the tunnel (under surge_tank)
 
 simulation:
   step_s: 0.01
   sample_rate_hz: 5
+
+guesses:                          # every value marked "(guess)" above
+  - unit.rated_mva
+  - unit.inertia_constant_s
+  - unit.xq_pu
+  - unit.ra_pu
+  - unit.characteristics
+  - governor.kp
+  - governor.ki_per_s
+  - governor.permanent_droop_pu
+  - governor.feedback
+  - governor.frequency_transducer_s
+  - servo.valve_gain_per_s
+  - servo.valve_time_constant_s
+  - servo.opening_rate_pu_per_s
+  - servo.closing_rate_pu_per_s
+  - grid.reactance_pu
+  - extensions.surge_tank
 
 validation:
   filter_hz: 0.2                  # below the records' 0.5 Hz Nyquist frequency

@@ -676,6 +676,14 @@ BAD_PLANS = [
         r"maps gate\)$",
     ),
     BadPlan(
+        "guess_of_an_unknown_key",
+        replace("\ntests:\n", "\nguesses: [governor.kpp]\ntests:\n"),
+        "guesses[0]",
+        (r"^guesses:", 0),
+        r"'governor\.kpp' is not a value of the plan's sections; expected section\.key, such "
+        r"as governor\.kp or unit\.inertia_constant_s",
+    ),
+    BadPlan(
         "absolute_disturbance_file",
         replace("{kind: gate_ramp, rate_pu_per_s: 0.01, ramp_duration_s: 5}",
                 "{kind: file, target: gate, path: /etc/passwd, value_column: v}"),

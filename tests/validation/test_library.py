@@ -72,3 +72,16 @@ def test_a_spawned_worker_gets_the_diagnosis_data_once_from_its_initializer():
     finally:
         SHARED.clear()
         threadpool_limits(max(before.values(), default=1))  # as the session had them
+
+
+def test_a_plan_value_marked_as_a_guess_is_calibrated(example_plan):
+    from campaign.validation.hypotheses import CALIBRATED, calibrated
+
+    assert calibrated(example_plan) == CALIBRATED  # no guess: the usual ones
+    guessed = example_plan.model_copy(update={"guesses": [
+        "governor.permanent_droop_pu", "governor.kp", "unit.inertia_constant_s",
+        "unit.head_loss_at_rated_flow_m"]})
+    got = calibrated(guessed)
+    assert got[:len(CALIBRATED)] == CALIBRATED
+    # kp is calibrated anyway; the inertia is no value the validation fits
+    assert got[len(CALIBRATED):] == ("permanent_droop_pu", "head_loss_at_rated_flow_m")

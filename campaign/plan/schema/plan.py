@@ -33,10 +33,26 @@ class Plan(_Model):
     validation: Validation = Field(default_factory=Validation,
                                    description="Tolerances the validation judges the model "
                                    "against, and its search.")
+    guesses: list[str] = Field(
+        default_factory=list, max_length=200,
+        description="The plan's values that are guesses, not data or settings, as "
+        "section.key (governor.kp, unit.inertia_constant_s): the validation calibrates those "
+        "it can fit and the report shows them as guesses.")
 
     @model_validator(mode="after")
     def _check(self) -> Plan:
         u, sim = self.unit, self.simulation
+        sections = {name: f.annotation for name, f in type(self).model_fields.items()
+                    if name not in ("tests", "guesses", "campaign")}
+        for i, key in enumerate(self.guesses):
+            section, _, name = key.partition(".")
+            value = getattr(self, section, None) if section in sections else None
+            if value is None or name not in type(value).model_fields:
+                raise ValueError(
+                    f"guesses[{i}]: {key!r} is not a value of the plan's sections; expected "
+                    "section.key, such as governor.kp or unit.inertia_constant_s (of "
+                    f"{', '.join(s for s in sections if getattr(self, s, None) is not None)})"
+                )
         first: dict[int, int] = {}
         for i, t in enumerate(self.tests):
             if t.number in first:

@@ -205,7 +205,23 @@ def model_paragraphs(run, validation) -> list[str]:
         else:
             lines.append(f"The calibration moves no parameter by more than "
                          f"{fmt_value(100 * CALIBRATION_SHIFT)} % and three standard "
-                         "deviations: the plan's values stand.")
+                         "deviations: the tests do not contradict the plan's values.")
+    if cal is not None and cal.guesses:
+        known, unknown = [], []
+        for key, name in cal.guesses.items():
+            sd = cal.uncertainty.get(name) if name else None
+            value = cal.fitted.get(name) if name else None
+            if sd is not None and value is not None and sd == sd and \
+                    sd < 0.5 * max(abs(value), 1e-12):
+                known.append(f"`{key}` ({fmt_value(value)} +/- {fmt_value(sd)})")
+            else:
+                unknown.append(f"`{key}`")
+        if known:
+            lines.append("Of the plan's guesses the tests identify " + ", ".join(known) + ".")
+        if unknown:
+            lines.append("The tests do not identify " + ", ".join(unknown) + ": these stay "
+                         "guesses, not the unit's data; a test that would identify each is in "
+                         "the validation's warnings.")
     return lines
 
 

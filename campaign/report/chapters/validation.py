@@ -82,8 +82,11 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
                 continue
             side.append((f"#{n}", label, fmt(a), fmt(b)))
     cal = v.calibration or Calibration()
-    calibration = [(k, fmt(cal.plan.get(k)), fmt(val), fmt(cal.uncertainty.get(k)))
+    guessed = {name for name in cal.guesses.values() if name}
+    calibration = [(k, "guess" if k in guessed else "setting", fmt(cal.plan.get(k)), fmt(val),
+                    fmt(cal.uncertainty.get(k)))
                    for k, val in cal.fitted.items()]
+    uncalibrated = sorted(g for g, name in cal.guesses.items() if not name)
     return {
         "verdict": v.verdict,
         "findings": v.findings,
@@ -101,6 +104,7 @@ def validation_chapter(run, figures: FigureList, curves) -> dict | None:
            "filter_hz": fmt(v.tolerance.get("filter_hz")),
            "own": sorted(v.tolerance.get("signals", {}))},
         "calibration": calibration,
+        "uncalibrated_guesses": uncalibrated,
         "identified": [(f"{x.words} [{x.unit}]",
                         fmt(x.value) + (f" ± {x.std:.2g}" if x.std == x.std and x.std else ""),
                         fmt(x.plan), fmt(x.extended),

@@ -3,11 +3,8 @@ amount (the plan's ``head_loss_at_rated_flow_m``)."""
 
 from __future__ import annotations
 
-from .base import Hypothesis, Parameter, with_values
-
-
-def _start(plan):
-    return plan.unit.head_loss_at_rated_flow_m
+from .base import Hypothesis, with_values
+from .parameters import PLAN_PARAMETERS
 
 
 def apply(plan, v):
@@ -61,10 +58,7 @@ def plausible(plan, traces, values, tests):
 
 HYPOTHESIS = Hypothesis(
     "head_loss",
-    (Parameter("head_loss_at_rated_flow_m", 0.0, 200.0, _start,
-               "head loss of the conduits at rated flow [m]",
-               "the net head recorded against the flow (a loading ramp, steady points)",
-               ("unit", "head_loss_at_rated_flow_m"), neutral=_start),),
+    (PLAN_PARAMETERS["head_loss_at_rated_flow_m"],),
     apply,
     "the net head falls with the flow by more or less than the model's (a steady offset of "
     "the head that grows with the flow squared)",

@@ -64,6 +64,14 @@ PLAN_PARAMETERS = {p.name: p for p in (
     Parameter("grid_damping_pu", 0.0, 100.0, _plan_value("grid", "damping_pu"),
               "damping of the electromechanical mode [pu power / pu speed]", _RESONANCE,
               ("grid", "damping_pu")),
+    Parameter("head_loss_at_rated_flow_m", 0.0, 200.0,
+              _plan_value("unit", "head_loss_at_rated_flow_m"),
+              "head loss of the conduits at rated flow [m]",
+              "the net head recorded against the flow (a loading ramp, steady points)",
+              ("unit", "head_loss_at_rated_flow_m")),
+    Parameter("permanent_droop_pu", 0.0, 0.2, _plan_value("governor", "permanent_droop_pu"),
+              "permanent droop", "a frequency step's steady power or gate change",
+              ("governor", "permanent_droop_pu")),
 )}
 # a plan value's hypothesis is absent at the plan's own value; the grid's damping only shapes
 # its resonance (the reactance places it)
@@ -83,17 +91,26 @@ GRID = ("grid_reactance_pu", "grid_damping_pu")
 def calibrated(plan) -> tuple[str, ...]:
     """The plan values the calibration fits for ``plan``: :data:`CALIBRATED`, and
     :data:`GRID` when ``grid.uncertain`` (and the bench's ``TU_pelec`` swings: with
-    ``grid.tu_pelec: mechanical`` no test sees the grid)."""
+    ``grid.tu_pelec: mechanical`` no test sees the grid), and every value the plan marks as
+    a guess (``guesses``) that is one of :data:`PLAN_PARAMETERS`."""
     grid = plan.grid
-    if grid.uncertain and grid.tu_pelec == "electrical":
-        return CALIBRATED + GRID
-    return CALIBRATED
+    out = CALIBRATED + GRID if grid.uncertain and grid.tu_pelec == "electrical" else CALIBRATED
+    by_path = {".".join(p.path): name for name, p in PLAN_PARAMETERS.items() if p.path}
+    by_path["grid.reactance_pu"], by_path["grid.damping_pu"] = GRID
+    more = [by_path[g] for g in plan.guesses if g in by_path and by_path[g] not in out]
+    return out + tuple(dict.fromkeys(more))
 
 
 def set_plan_values(plan, values: dict):
     """``plan`` with the named plan values set (validated), section by section."""
     from .base import with_values
 
+    values = dict(values)
+    if "head_loss_at_rated_flow_m" in values:  # with the surge tank's share of it
+        from .head_loss import apply as set_head_loss
+
+        plan = set_head_loss(plan, {"head_loss_at_rated_flow_m":
+                                    values.pop("head_loss_at_rated_flow_m")})
     by_section: dict[str, dict] = {}
     for name, v in values.items():
         section, key = PLAN_PARAMETERS[name].path
