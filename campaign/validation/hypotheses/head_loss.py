@@ -3,25 +3,12 @@ amount (the plan's ``head_loss_at_rated_flow_m``)."""
 
 from __future__ import annotations
 
-from .base import Hypothesis, with_values
-from .parameters import PLAN_PARAMETERS
+from .base import Hypothesis
+from .parameters import PLAN_PARAMETERS, set_head_loss
 
 
 def apply(plan, v):
-    # no more than most of the gross head: the range is one for every plant
-    loss = min(float(v["head_loss_at_rated_flow_m"]), 0.9 * plan.unit.gross_head_m)
-    tank = plan.extensions.surge_tank
-    if tank is not None and plan.unit.head_loss_at_rated_flow_m > 0:
-        # the tunnel keeps its share of the loss: the tank's part first where it falls, so
-        # that each step is a valid plan
-        share = tank.tunnel_head_loss_m / plan.unit.head_loss_at_rated_flow_m
-        moved = tank.model_copy(update={"tunnel_head_loss_m": share * loss})
-        if loss < plan.unit.head_loss_at_rated_flow_m:
-            plan = with_values(plan, "extensions", surge_tank=moved)
-            return with_values(plan, "unit", head_loss_at_rated_flow_m=loss)
-        plan = with_values(plan, "unit", head_loss_at_rated_flow_m=loss)
-        return with_values(plan, "extensions", surge_tank=moved)
-    return with_values(plan, "unit", head_loss_at_rated_flow_m=loss)
+    return set_head_loss(plan, float(v["head_loss_at_rated_flow_m"]))
 
 
 def evidence(plan, traces, sims, values, tests):

@@ -107,10 +107,7 @@ def set_plan_values(plan, values: dict):
 
     values = dict(values)
     if "head_loss_at_rated_flow_m" in values:  # with the surge tank's share of it
-        from .head_loss import apply as set_head_loss
-
-        plan = set_head_loss(plan, {"head_loss_at_rated_flow_m":
-                                    values.pop("head_loss_at_rated_flow_m")})
+        plan = set_head_loss(plan, values.pop("head_loss_at_rated_flow_m"))
     by_section: dict[str, dict] = {}
     for name, v in values.items():
         section, key = PLAN_PARAMETERS[name].path
@@ -120,3 +117,22 @@ def set_plan_values(plan, values: dict):
     for section, changes in by_section.items():
         plan = with_values(plan, section, **changes)
     return plan
+
+
+def set_head_loss(plan, loss_m: float):
+    """``plan`` with the unit's head loss at rated flow ``loss_m`` [m] (at most 90 % of the
+    gross head: the range is one for every plant), a surge tank's tunnel keeping its share
+    of it (the tank's part moved first where it falls, so that each step is a valid plan)."""
+    from .base import with_values
+
+    loss = min(float(loss_m), 0.9 * plan.unit.gross_head_m)
+    tank = plan.extensions.surge_tank
+    if tank is None or plan.unit.head_loss_at_rated_flow_m <= 0:
+        return with_values(plan, "unit", head_loss_at_rated_flow_m=loss)
+    share = tank.tunnel_head_loss_m / plan.unit.head_loss_at_rated_flow_m
+    moved = tank.model_copy(update={"tunnel_head_loss_m": share * loss})
+    if loss < plan.unit.head_loss_at_rated_flow_m:
+        plan = with_values(plan, "extensions", surge_tank=moved)
+        return with_values(plan, "unit", head_loss_at_rated_flow_m=loss)
+    plan = with_values(plan, "unit", head_loss_at_rated_flow_m=loss)
+    return with_values(plan, "extensions", surge_tank=moved)
