@@ -117,7 +117,14 @@ tests:
     duration_s: 300
     filter_cutoff_hz: 0.2
     anticipated:
-      - text: The power follows the gate to full load.
+      - text: The power follows the gate to full load, the unit's rated 130 MW or more.
+        metric: max_value
+        signal: TU_pelec
+        min: 1.0
+      - text: The net head falls with the flow as the conduits lose head (below 385 m).
+        metric: min_value
+        signal: head
+        max: 1.038
     recording: &hour
       file: ../../../shared/real-plant/trollheim/trollheim_1h.csv
       time_channel: time_s
@@ -138,6 +145,11 @@ tests:
     start_s: 10
     duration_s: 1280
     filter_cutoff_hz: 0.2
+    anticipated:
+      - text: The unit stays near full load under the grid's frequency control (above 117 MW).
+        metric: min_value
+        signal: TU_pelec
+        min: 0.9
     recording:
       <<: *hour
       window_start_s: 1150

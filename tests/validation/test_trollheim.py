@@ -45,9 +45,14 @@ def hour():
 
 
 @pytest.fixture(scope="module")
-def validated(tmp_path_factory):
+def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("trollheim") / "run"
-    run_plan(PLAN, out=out, source="bench")
+    return run_plan(PLAN, out=out, source="bench")
+
+
+@pytest.fixture(scope="module")
+def validated(run):
+    out = run.folder
     # the governor's test (#2) is left out: its misfit is the unknown governor's, and the
     # hydraulics are told on the ramps and the stop
     return Validation.model_validate(validate_run(out, tests=[1, 3]))
@@ -64,6 +69,19 @@ def test_the_data_show_a_head_loss_of_8_m_and_an_89_s_oscillation(hour):
     osc = free_oscillation(t[after], h[after], n_modes=3)
     assert 85.0 < osc.modes[0].period_s < 93.0
     assert osc.modes[0].period_s > 1.15 * PUBLISHED_PERIOD_S  # a fifth longer
+
+
+def test_every_anticipated_result_of_the_hour_is_judged_and_holds(run, hour):
+    verdicts = {(n, e.metric, e.signal): (e.verdict, e.actual)
+                for n, r in run.analyses.items() for e in r.expectations}
+    assert set(verdicts) == {(1, "max_value", "TU_pelec"), (1, "min_value", "head"),
+                             (2, "min_value", "TU_pelec")}
+    assert all(v == "pass" for v, _ in verdicts.values()), verdicts
+    # against the CSV itself: the hour's largest power in Test #1's window (860-1160 s)
+    t = hour.time_s.to_numpy(dtype=float)
+    window = (t >= 870) & (t <= 1160)
+    largest_mw = float(hour.power_mw.to_numpy()[window].max())
+    assert verdicts[(1, "max_value", "TU_pelec")][1] * 130.0 == pytest.approx(largest_mw, abs=0.5)
 
 
 def test_the_head_loss_is_named_at_the_steady_points_value(validated, hour):
