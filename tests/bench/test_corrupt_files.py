@@ -16,7 +16,9 @@ import pytest
 from campaign.bench import read_recording, write_comtrade, write_csv, write_mat
 from campaign.errors import RecordingError
 
-FILES = Path(__file__).parent / "files"
+FILES = Path(__file__).resolve().parents[3] / "shared" / "recordings" / "public"
+"""Other devices' COMTRADE files, kept in ../shared (never in this repository); without them
+the mutations run on the project's own writers' files only."""
 T = np.arange(0, 2, 0.01)
 CH = {"F": np.sin(T), "P": 75 + T, "G": 300 + 0 * T}
 CASES = 300
@@ -28,10 +30,11 @@ def _sources(tmp_path) -> list[tuple[str, dict[str, bytes]]]:
         cfg, dat = write_comtrade(tmp_path / f"{fmt}.cfg", T, CH, {"F": "Hz", "P": "MW"},
                                   rev_year=rev, data_format=fmt, trigger_time_s=0.5)
         out.append(("r.cfg", {"r.cfg": cfg.read_bytes(), "r.dat": dat.read_bytes()}))
-    for cfg, dat in [("sample_bin.cfg", "sample_bin.dat"), ("gbk_1991.cfg", "gbk_1991.dat")]:
-        out.append(("r.cfg", {"r.cfg": (FILES / cfg).read_bytes(),
-                              "r.dat": (FILES / dat).read_bytes()}))
-    out.append(("r.cff", {"r.cff": (FILES / "sample_float32.cff").read_bytes()}))
+    if FILES.is_dir():
+        for cfg, dat in [("sample_bin.cfg", "sample_bin.dat"), ("gbk_1991.cfg", "gbk_1991.dat")]:
+            out.append(("r.cfg", {"r.cfg": (FILES / cfg).read_bytes(),
+                                  "r.dat": (FILES / dat).read_bytes()}))
+        out.append(("r.cff", {"r.cff": (FILES / "sample_float32.cff").read_bytes()}))
     out.append(("r.csv", {"r.csv": write_csv(tmp_path / "c.csv", T, CH, {"F": "Hz"}).read_bytes()}))
     for name, kw in [("v5.mat", {}), ("v73.mat", {"v73": True}), ("m.mat", {"layout": "matrix"})]:
         out.append(("r.mat", {"r.mat": write_mat(tmp_path / name, T, CH, **kw).read_bytes()}))

@@ -1,4 +1,7 @@
-"""Recordings written by other software and devices (``files/README.md``: sources, licences).
+"""Recordings written by other software and devices, read where they are kept: the COMTRADE
+files in ``../shared/recordings/public/`` (its README gives their sources and licences; never
+copied into this repository) and SciPy's own MAT test files as scipy installs them. A test
+whose files are absent is skipped, saying why.
 
 Every COMTRADE file that imports gives exactly what the ``comtrade`` package reads (secondary
 values times their ratio, as the module documents); every MAT-file exactly what
@@ -18,8 +21,14 @@ from numpy.testing import assert_array_equal
 from campaign.bench import read_recording
 from campaign.errors import RecordingError
 
-FILES = Path(__file__).parent / "files"
+FILES = Path(__file__).resolve().parents[3] / "shared" / "recordings" / "public"
 SCIPY_MAT = Path(scipy.io.__file__).parent / "matlab" / "tests" / "data"
+
+needs_public = pytest.mark.skipif(
+    not FILES.is_dir(), reason=f"the public recordings are not on this machine ({FILES} is "
+    "absent: they live in ../shared, never in this repository)")
+needs_scipy_mat = pytest.mark.skipif(not SCIPY_MAT.is_dir(),
+                                     reason="scipy installed without its test data")
 
 
 def package(cfg, encoding="utf-8"):
@@ -51,6 +60,7 @@ def primary(ch, values, time_s):
         ("gbk_1991.cfg", "gbk", 120, "ASCII"),
     ],
 )
+@needs_public
 def test_public_comtrade_files_read_as_the_package_reads_them(name, encoding, n, fmt):
     path = FILES / name
     want = {"gbk_1991.cfg": ["Ua对侧"], "sample_iso8859-1.cfg": ["IA"]}.get(name)
@@ -65,6 +75,7 @@ def test_public_comtrade_files_read_as_the_package_reads_them(name, encoding, n,
     assert raw.trigger_time_s == pytest.approx(ref.trigger_time, abs=1e-12)
 
 
+@needs_public
 def test_the_real_gbk_record_names_its_channels_in_chinese():
     raw = read_recording(FILES / "gbk_1991.cfg", channels=["Ua对侧", "Ia1"])
     assert raw.encoding == "gbk"
@@ -78,6 +89,7 @@ def test_the_real_gbk_record_names_its_channels_in_chinese():
     assert read_recording(FILES / "gbk_1991.cfg", encoding="GBK").channels.keys() == raw.channels.keys()
 
 
+@needs_public
 def test_the_real_meter_record_has_its_odd_rate_and_trigger():
     raw = read_recording(FILES / "keating_1999.DAT")  # the .CFG beside the upper-case .DAT
     assert raw.path.name == "keating_1999.CFG"
@@ -88,6 +100,7 @@ def test_the_real_meter_record_has_its_odd_rate_and_trigger():
 
 @pytest.mark.parametrize("cfg, dat", [("sample_ascii.cfg", "sample_ascii_missing.dat"),
                                       ("sample_bin.cfg", "sample_bin_missing.dat")])
+@needs_public
 def test_missing_values_read_as_nan_like_the_package(tmp_path, cfg, dat):
     shutil.copy(FILES / cfg, tmp_path / "m.cfg")
     shutil.copy(FILES / dat, tmp_path / "m.dat")
@@ -124,11 +137,12 @@ MAT_REFUSED = {
 
 
 @pytest.mark.parametrize("name", MAT_READ)
+@needs_scipy_mat
 def test_matlab_written_mat_files_read_as_loadmat_reads_them(name):
-    raw = read_recording(FILES / "mat" / name)
+    raw = read_recording(SCIPY_MAT / name)
     tlabel, names = MAT_READ[name]
     var = tlabel.split("[")[0]
-    matrix = scipy.io.loadmat(FILES / "mat" / name)[var]
+    matrix = scipy.io.loadmat(SCIPY_MAT / name)[var]
     rows = matrix if matrix.shape[0] <= matrix.shape[1] else matrix.T
     assert f"time '{tlabel}'" in raw.notes[0] and "the only increasing vector" in raw.notes[0]
     assert_array_equal(raw.time_s, rows[0])
@@ -138,14 +152,15 @@ def test_matlab_written_mat_files_read_as_loadmat_reads_them(name):
 
 
 @pytest.mark.parametrize("name", MAT_REFUSED)
+@needs_scipy_mat
 def test_matlab_written_mat_files_without_a_time_are_refused(name):
-    path = FILES / "mat" / name
+    path = SCIPY_MAT / name
     with pytest.raises(RecordingError, match=MAT_REFUSED[name]) as err:
         read_recording(path)
     assert str(err.value).startswith(f"{path}: ") and "\n" not in str(err.value)
 
 
-@pytest.mark.skipif(not SCIPY_MAT.is_dir(), reason="scipy installed without its test data")
+@needs_scipy_mat
 def test_every_mat_file_of_scipys_tests_reads_or_is_one_clean_error(monkeypatch):
     import campaign.bench.mat as reader
 
