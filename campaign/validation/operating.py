@@ -59,6 +59,18 @@ class Identified:
     note: str = ""
 
 
+def _on_models(sims: dict, figure) -> dict:
+    """``figure(replays by test)`` on each model (key -> value), None where the model's replay
+    gives no such figure (the function raises ``ValueError``)."""
+    out = {}
+    for key, by_test in sims.items():
+        try:
+            out[key] = figure(by_test)
+        except ValueError:
+            out[key] = None
+    return out
+
+
 def _steady_points(plan, traces: dict, sims: dict | None, numbers):
     u = plan.unit
     q_m, h_m, q_s, h_s, where = [], [], [], [], []
@@ -94,13 +106,11 @@ def _head_loss(plan, traces, sims: dict, numbers) -> Identified | None:
     if q.size < 3 or float(np.ptp(q)) < 0.2 * u.rated_flow_m3s:
         return None
     fit = op.head_loss_coefficient(q, h)
-    models = {}
-    for key, by_test in sims.items():
+    def loss_m(by_test):
         _, _, qs, hs, _ = _steady_points(plan, traces, by_test, numbers)
-        try:
-            models[key] = float(op.head_loss_coefficient(qs, hs).loss_at(u.rated_flow_m3s))
-        except ValueError:
-            models[key] = None
+        return float(op.head_loss_coefficient(qs, hs).loss_at(u.rated_flow_m3s))
+
+    models = _on_models(sims, loss_m)
     return Identified(
         "head_loss_at_rated_flow_m", "head loss at rated flow (steady net head against flow)",
         "m", float(fit.loss_at(u.rated_flow_m3s)), float(fit.loss_std_at(u.rated_flow_m3s)),
@@ -110,8 +120,18 @@ def _head_loss(plan, traces, sims: dict, numbers) -> Identified | None:
         f"{fit.loss_coefficient:.3g} m/(m3/s)^2")
 
 
-def _free_oscillation(t, head_m, gate):
-    """The head's free oscillation after the stroke's last movement, on about 1 s samples."""
+def free_oscillation_after_stroke(t, head_m, gate, modes=(3, 1)):
+    """The net head's free oscillation after the stroke's last movement (by more than 1 %),
+    on about 1 s samples: ``(FreeOscillation, from when [s])``
+    (:func:`campaign.analysis.operating.free_oscillation` with each count of ``modes`` in
+    turn: three beside the tail water's slower ones, or one alone (a model's); from the first
+    of :data:`SETTLE_S` after the movement that gives a fit).
+
+    Raises
+    ------
+    ValueError
+        If no oscillation stands out in the stretch.
+    """
     step = max(1, int(round(1.0 / float(t[1] - t[0]))))
     t, head_m, gate = t[::step], head_m[::step], gate[::step]
     moved = np.nonzero(np.abs(gate - gate[-1]) > 0.01)[0]
@@ -119,9 +139,9 @@ def _free_oscillation(t, head_m, gate):
     last = None
     for settle in SETTLE_S:
         free = t >= still + settle
-        for modes in (3, 1):  # beside the tail water's slower ones; or alone (a model's)
+        for n_modes in modes:
             try:
-                return op.free_oscillation(t[free], head_m[free], n_modes=modes), still + settle
+                return op.free_oscillation(t[free], head_m[free], n_modes=n_modes), still + settle
             except ValueError as exc:
                 last = exc
     raise last
@@ -136,19 +156,16 @@ def _oscillation(plan, traces, sims: dict, numbers) -> list[Identified]:
             continue
         t = np.asarray(traces[n].time_s)
         try:
-            osc, from_s = _free_oscillation(t, np.asarray(s["head"]) * u.rated_net_head_m,
-                                            np.asarray(s["gate"]))
+            osc, from_s = free_oscillation_after_stroke(
+                t, np.asarray(s["head"]) * u.rated_net_head_m, np.asarray(s["gate"]))
         except ValueError:
             continue
         mode = osc.modes[0]
-        models = {}
-        for key, by_test in sims.items():
-            try:
-                m, _ = _free_oscillation(t, np.asarray(by_test[n].signals["head"])
-                                         * u.rated_net_head_m, np.asarray(s["gate"]))
-                models[key] = m.modes[0]
-            except ValueError:
-                models[key] = None
+        def mode_of(by_test, n=n, t=t, gate=np.asarray(s["gate"])):
+            head_m = np.asarray(by_test[n].signals["head"]) * u.rated_net_head_m
+            return free_oscillation_after_stroke(t, head_m, gate)[0].modes[0]
+
+        models = _on_models(sims, mode_of)
         basis = (f"Test #{n} from {from_s:.0f} s: the strongest of {len(osc.modes)} damped "
                  f"modes of the net head ({', '.join(f'{x.period_s:.0f} s' for x in osc.modes)})")
         for name, words, unit, attr, std in (
@@ -178,13 +195,11 @@ def _droop(plan, traces, sims: dict, numbers) -> list[Identified]:
                                   "pu", float("nan"), float("nan"), None, None, f"Test #{n}",
                                   note=f"not identified: {exc}"))
             continue
-        models = {}
-        for key, by_test in sims.items():
-            try:
-                models[key] = float(op.droop_from_ambient(
-                    t, s["freq_dev"], by_test[n].signals["TU_pelec"], detrend=True).droop_pu)
-            except ValueError:
-                models[key] = None
+        def droop_of(by_test, n=n, t=t, f=s["freq_dev"]):
+            power = by_test[n].signals["TU_pelec"]
+            return float(op.droop_from_ambient(t, f, power, detrend=True).droop_pu)
+
+        models = _on_models(sims, droop_of)
         note = "" if abs(d.correlation) >= MIN_CORRELATION else (
             f"not identified: the power's correlation with the frequency is {d.correlation:.2f} "
             f"(at least {MIN_CORRELATION:g} needed; the frequency's spread is "
@@ -209,15 +224,13 @@ def _ramp_flow(plan, traces, sims: dict, numbers) -> list[Identified]:
         except ValueError:
             continue
         top = int(np.argmax(rec.stroke_pu))
-        models = {}
-        for key, by_test in sims.items():
-            try:
-                m = op.characteristic_from_ramp(s["gate"], by_test[n].signals["flow"],
-                                                by_test[n].signals["TU_pelec"])
-                models[key] = float(np.interp(rec.stroke_pu[top], m.stroke_pu, m.flow_pu)
-                                    * u.rated_flow_m3s)
-            except ValueError:
-                models[key] = None
+        def flow_m3s(by_test, n=n, s=s, rec=rec, top=top):
+            m = op.characteristic_from_ramp(s["gate"], by_test[n].signals["flow"],
+                                            by_test[n].signals["TU_pelec"])
+            return float(np.interp(rec.stroke_pu[top], m.stroke_pu, m.flow_pu)
+                         * u.rated_flow_m3s)
+
+        models = _on_models(sims, flow_m3s)
         out.append(Identified(
             "ramp_flow_at_largest_stroke_m3s",
             f"flow at the ramp's largest stroke ({100 * rec.stroke_pu[top]:.0f} %)", "m3/s",

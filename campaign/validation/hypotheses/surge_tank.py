@@ -36,7 +36,7 @@ def _share_start(plan):
 def seeds(plan, traces, tests):
     """The recorded net head's slow oscillation: its period, with the start's tunnel or
     its tank, each at the other that gives that period."""
-    from ...analysis.operating import free_oscillation
+    from ..operating import free_oscillation_after_stroke
 
     start = {"tunnel_water_starting_time_s": _tunnel_start(plan),
              "tank_filling_time_s": _tank_start(plan)}
@@ -45,22 +45,11 @@ def seeds(plan, traces, tests):
         tr = traces[n]
         if "head" not in tr.signals or "gate" not in tr.signals:
             continue
-        # the free oscillation: after the stroke's last movement, on about 1 s samples
-        step = max(1, int(round(1.0 / (float(tr.time_s[1]) - float(tr.time_s[0])))))
-        t = np.asarray(tr.time_s)[::step]
-        g = np.asarray(tr.signals["gate"])[::step]
-        moved = np.nonzero(np.abs(g - g[-1]) > 0.01)[0]
-        still = t[moved[-1]] if moved.size else t[0]
-        head = np.asarray(tr.signals["head"])[::step]
-        osc = None
-        for settle_s in (30.0, 60.0):  # past the closing's water hammer
-            free = t >= still + settle_s
-            try:  # the mass oscillation beside the tail water's slower ones
-                osc = free_oscillation(t[free], head[free], n_modes=3)
-                break
-            except ValueError:  # no oscillation stands out, or too short a stretch
-                continue
-        if osc is None:
+        try:
+            osc, _ = free_oscillation_after_stroke(
+                np.asarray(tr.time_s), np.asarray(tr.signals["head"]),
+                np.asarray(tr.signals["gate"]), modes=(3,))
+        except ValueError:  # no oscillation stands out, or too short a stretch
             continue
         w2 = (osc.modes[0].period_s / (2 * math.pi)) ** 2
         out.append({**start, "tank_filling_time_s": w2 / start["tunnel_water_starting_time_s"]})
